@@ -1,0 +1,83 @@
+//! Ship plant, course controllers and heading reference of Luo & Cong,
+//! "Control for Ship Course-Keeping Using Optimized Support Vector Machines",
+//! Algorithms 9(3):52, 2016, as plain safe Rust.
+//!
+//! Equation numbers in the comments are the paper's; where the paper is
+//! ambiguous or wrong the project specification (`SPEC.md`) decides, and the
+//! printed variant is kept behind a parameter for study.
+//!
+//! Conventions: SI units, angles in radians, `f64` everywhere. Step and output
+//! functions never allocate (fixed-size arrays only); they allocate an error
+//! message only when they refuse to act, and then leave the object unchanged.
+//! This crate knows nothing about FMI: an adapter elsewhere exposes the public
+//! parameter fields as FMI variables.
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod closed_loop;
+pub mod controller;
+pub mod nomoto;
+pub mod reference;
+
+pub use closed_loop::{Metrics, MetricsAccumulator, Sample, Scenario, simulate, simulate_collect};
+pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
+pub use nomoto::{NomotoParams, NomotoShip};
+pub use reference::{HeadingReference, ReferenceMode, ReferenceParams};
+
+/// Number of equal sub-steps of at most `max_step` that cover `h` exactly.
+///
+/// A relative tolerance keeps `0.01 / 0.01` (or `0.03 / 0.01`, which is
+/// `3.0000000000000004` in floating point) from asking for one sub-step too
+/// many. Callers have checked that both arguments are finite and positive.
+pub(crate) fn substep_count(h: f64, max_step: f64) -> u64 {
+    let ratio = h / max_step;
+    let n = (ratio * (1.0 - 1e-9)).ceil();
+    if n < 1.0 { 1 } else { n as u64 }
+}
+
+/// Tolerance under which two times are the same instant: an edge this close
+/// to a step boundary must not create a sliver sub-step.
+pub(crate) fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// `x` limited to `[lo, hi]`, without `f64::clamp`'s panic on NaN or
+/// inverted bounds (parameters may be unvalidated when outputs are read) and
+/// without hiding a NaN `x`.
+pub(crate) fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    if x.is_nan() { x } else { x.max(lo).min(hi) }
+}
+
+/// Refuses a non-finite value, naming the parameter.
+pub(crate) fn finite(name: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() { Ok(()) } else { Err(format!("parameter {name} = {v} is not finite")) }
+}
+
+/// Refuses a value that is not finite and strictly positive.
+pub(crate) fn positive(name: &str, v: f64) -> Result<(), String> {
+    finite(name, v)?;
+    if v > 0.0 { Ok(()) } else { Err(format!("parameter {name} = {v} must be > 0")) }
+}
+
+/// Refuses a value that is not finite and non-negative.
+pub(crate) fn non_negative(name: &str, v: f64) -> Result<(), String> {
+    finite(name, v)?;
+    if v >= 0.0 { Ok(()) } else { Err(format!("parameter {name} = {v} must be >= 0")) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn substep_count_is_exact_for_round_ratios() {
+        assert_eq!(substep_count(0.01, 0.01), 1);
+        assert_eq!(substep_count(0.03, 0.01), 3);
+        assert_eq!(substep_count(0.1, 0.01), 10);
+        assert_eq!(substep_count(1.0, 0.01), 100);
+        assert_eq!(substep_count(0.0100001, 0.01), 2);
+        assert_eq!(substep_count(0.003, 0.01), 1);
+        assert_eq!(substep_count(1e-12, 0.01), 1);
+    }
+}

@@ -1,0 +1,2 @@
+//! The CourseController FMU: the library file is named after its modelIdentifier.
+fmi2::export_fmu!(fmu_interface::CourseControllerFmu);

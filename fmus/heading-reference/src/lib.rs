@@ -1,0 +1,2 @@
+//! The HeadingReference FMU: the library file is named after its modelIdentifier.
+fmi2::export_fmu!(fmu_interface::HeadingReferenceFmu);

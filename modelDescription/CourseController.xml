@@ -1,0 +1,212 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{d6d62425-328c-53ef-bcc0-aff9290418b9}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, or SVM + inverse dynamic compensation" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="s2/rad2">
+      <BaseUnit s="2" rad="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error (on by default)"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (on by default)"/>
+    <Category name="logCalls" description="Every FMI call with its arguments (debug trace)"/>
+    <Category name="logAll" description="All of the above"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="150" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="heading_desired" valueReference="1" description="Desired heading ψ_d" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="yaw_rate_desired" valueReference="2" description="Desired yaw rate r_d = ψ_d&apos;" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="yaw_accel_desired" valueReference="3" description="Desired yaw acceleration a_d = ψ_d&apos;&apos;" causality="input" variability="continuous">
+      <Real unit="rad/s2" displayUnit="deg/s2" start="0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="heading" valueReference="4" description="Measured heading ψ" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="yaw_rate" valueReference="5" description="Measured yaw rate r" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="rudder_angle" valueReference="6" description="Measured rudder angle δ" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="rudder_command" valueReference="10" description="Commanded rudder angle δ_c(t_k)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="alpha1" valueReference="11" description="Lagrangian factor α&apos;_1 of the ζ channel (eq. 33)" causality="output" variability="discrete" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="alpha2" valueReference="12" description="Lagrangian factor α&apos;_2 of the ζ channel (eq. 33)" causality="output" variability="discrete" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="beta1" valueReference="13" description="Lagrangian factor β&apos;_1 of the ξ channel (eq. 33)" causality="output" variability="discrete" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="beta2" valueReference="14" description="Lagrangian factor β&apos;_2 of the ξ channel (eq. 33)" causality="output" variability="discrete" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="e" valueReference="15" description="Heading error e = ψ_d − ψ" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="zeta" valueReference="16" description="Filtered error ζ = ė + λ·e (eq. 14)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="xi" valueReference="17" description="Virtual-control error ξ = δ_d − δ (eq. 16)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="V1" valueReference="18" description="Lyapunov function V1 = ½e² + ½T·ζ² + ½T_E·ξ² (eq. 19)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="delta_d" valueReference="19" description="Virtual control δ_d (desired rudder angle, eq. 16)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="lambda" valueReference="20" description="λ of ζ = ė + λ·e (eq. 14)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="lambda1" valueReference="21" description="λ1, gain of the ζ channel (eq. 30)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="2"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="lambda2" valueReference="22" description="λ2, gain of the ξ channel (eq. 30)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="2"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="sigma" valueReference="23" description="σ, width of the Gaussian kernel (eq. 46), &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.4356"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="eps1" valueReference="24" description="ε1, learning rate of the tuning law (eq. 33)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.1"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="eps2" valueReference="25" description="ε2, leakage rate of the tuning law (eq. 33)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.1"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="k1" valueReference="26" description="k1, heading-error gain of the PD law (eq. 50)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="5"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="k2" valueReference="27" description="k2, yaw-rate-error gain of the PD law (eq. 50)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" start="50"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="mu1" valueReference="28" description="μ1, L2-gain attenuation level (eq. 51), &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.25"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="r2" valueReference="29" description="r2, weight of ė in the evaluation signal (eq. 51)" causality="parameter" variability="tunable" initial="exact">
+      <Real start="1"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="K" valueReference="30" description="Nominal rudder gain K of the design model" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" start="-0.95"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="T" valueReference="31" description="Nominal time constant T of the design model" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" start="10.31"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="alpha" valueReference="32" description="Nominal cubic coefficient α of the design model" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s2/rad2" start="81.75"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="T_E" valueReference="33" description="Nominal rudder servo time constant T_E" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" start="0.72"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="command_limit" valueReference="34" description="Clamp of δ_c when command_limit_enabled" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.6108652381980153"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="svm_enabled" valueReference="40" description="Include the SVM terms Σα&apos;k and Σβ&apos;k (false: ablation)" causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="literal_pd_sign" valueReference="41" description="PD as printed (+k1·e + k2·ė): positive feedback for K &lt; 0, diverges" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="literal_zeta_in_command" valueReference="42" description="Eq. (30)/(31) as printed: λ2·T_E·ζ instead of the ξ the stability proof needs" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="command_limit_enabled" valueReference="43" description="Clamp δ_c to ±command_limit" causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="law" valueReference="50" description="Control law: 1 = SVM + L2-gain, 2 = PD, 3 = SVM + inverse dynamic compensation" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="8" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies="2 5"/>
+      <Unknown index="14" dependencies="2 3 5 6"/>
+      <Unknown index="15" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="16" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="17" dependencies="2 3 4 5 6 7"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="8" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
+      <Unknown index="14" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
+      <Unknown index="15" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
+      <Unknown index="16" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
+      <Unknown index="17" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,103 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="HeadingReference" guid="{c397a727-5387-56a0-825d-27364b861053}" description="Desired heading with consistent yaw rate and acceleration: harmonic or a filtered course change" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="HeadingReference" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+      <DisplayUnit name="deg/s2" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error (on by default)"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (on by default)"/>
+    <Category name="logCalls" description="Every FMI call with its arguments (debug trace)"/>
+    <Category name="logAll" description="All of the above"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="150" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="heading_setpoint" valueReference="1" description="Commanded course (mode 2), filtered into ψ_d" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="heading_desired" valueReference="2" description="Desired heading ψ_d" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="yaw_rate_desired" valueReference="3" description="Desired yaw rate r_d = ψ_d&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="yaw_accel_desired" valueReference="4" description="Desired yaw acceleration a_d = ψ_d&apos;&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" displayUnit="deg/s2"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="amplitude" valueReference="11" description="Mode 1: amplitude A of ψ_d = offset + A·sin(2πt/P)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.17453292519943295"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="period" valueReference="12" description="Mode 1: period P, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="100"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="offset" valueReference="13" description="Mode 1: mean heading ψ_0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="omega_n" valueReference="14" description="Mode 2: natural frequency of the reference filter, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="zeta_n" valueReference="15" description="Mode 2: relative damping of the reference filter, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="1"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="max_yaw_rate" valueReference="16" description="Mode 2: limit of |r_d|, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.017453292519943295"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="max_yaw_accel" valueReference="17" description="Mode 2: limit of |a_d|, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s2" displayUnit="deg/s2" min="0" start="0.003490658503988659"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="heading_start" valueReference="18" description="Mode 2: initial ψ_d" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="mode" valueReference="10" description="1 = harmonic (paper scenario), 2 = setpoint through the reference filter" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="3" dependencies=""/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="3" dependencies="6 7 8 13 14"/>
+      <Unknown index="4" dependencies="6 7 8 13 14"/>
+      <Unknown index="5" dependencies="6 7 8 13 14"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
