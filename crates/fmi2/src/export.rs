@@ -1328,7 +1328,7 @@ macro_rules! export_fmu {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(
                 name: fmi2String,
-                kind: c_int,
+                kind: fmi2TypeC,
                 guid: fmi2String,
                 resources: fmi2String,
                 functions: *const fmi2CallbackFunctions,
@@ -1550,19 +1550,27 @@ macro_rules! export_fmu {
                 unsafe { x::cancel_step::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, k: c_int, v: *mut fmi2Status) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component,
+                k: fmi2StatusKindC,
+                v: *mut fmi2Status,
+            ) -> fmi2Status {
                 // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
                 unsafe { x::get_status::<M, _>(c, "fmi2GetStatus", k, v, x::status::status) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, k: c_int, v: *mut fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component,
+                k: fmi2StatusKindC,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
                 unsafe { x::get_status::<M, _>(c, "fmi2GetRealStatus", k, v, x::status::real) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
                 c: fmi2Component,
-                k: c_int,
+                k: fmi2StatusKindC,
                 v: *mut fmi2Integer,
             ) -> fmi2Status {
                 // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
@@ -1571,14 +1579,18 @@ macro_rules! export_fmu {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
                 c: fmi2Component,
-                k: c_int,
+                k: fmi2StatusKindC,
                 v: *mut fmi2Boolean,
             ) -> fmi2Status {
                 // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
                 unsafe { x::get_status::<M, _>(c, "fmi2GetBooleanStatus", k, v, x::status::boolean) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, k: c_int, v: *mut fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: fmi2Component,
+                k: fmi2StatusKindC,
+                v: *mut fmi2String,
+            ) -> fmi2Status {
                 // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
                 unsafe { x::get_status::<M, _>(c, "fmi2GetStringStatus", k, v, x::status::string) }
             }

@@ -4,9 +4,9 @@
 
 pub mod types;
 
+pub mod export;
 #[cfg(feature = "import")]
 pub mod import;
-pub mod export;
 pub mod model;
 
 #[cfg(feature = "describe")]

@@ -79,6 +79,12 @@ pub enum fmi2Type {
     fmi2CoSimulation = 1,
 }
 
+/// `fmi2Type` as it crosses the C ABI: an `int`, since a caller may pass any value
+/// and an out-of-range Rust enum would be undefined behaviour.
+pub type fmi2TypeC = c_int;
+/// `fmi2StatusKind` as it crosses the C ABI (see [`fmi2TypeC`]).
+pub type fmi2StatusKindC = c_int;
+
 /// Which status `fmi2Get*Status` asks for.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
