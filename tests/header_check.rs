@@ -75,7 +75,7 @@ fn exported_signatures() -> Vec<(String, String, Vec<String>)> {
             .map(|p| c_type(p.split_once(':').expect("name: type").1))
             .collect();
         let rest = &part[close + 1..part.find('{').unwrap()];
-        let ret = rest.trim().strip_prefix("->").map(|r| c_type(r)).unwrap_or_else(|| "void".into());
+        let ret = rest.trim().strip_prefix("->").map(c_type).unwrap_or_else(|| "void".into());
         out.push((name, ret, params));
     }
     out

@@ -70,10 +70,10 @@ fn initial(i: Initial) -> &'static str {
 fn units(info: &ModelInfo) -> Vec<Unit> {
     let mut out: Vec<Unit> = Vec::new();
     for v in info.variables {
-        if let Kind::Real { unit: Some(u), .. } = v.kind {
-            if !out.iter().any(|x| x.name == u.name) {
-                out.push(u);
-            }
+        if let Kind::Real { unit: Some(u), .. } = v.kind
+            && !out.iter().any(|x| x.name == u.name)
+        {
+            out.push(u);
         }
     }
     out
@@ -294,7 +294,7 @@ pub fn documentation(info: &ModelInfo) -> String {
             variability(v.variability),
             ty,
             escape(unit),
-            escape(&fmt_start(v)),
+            escape(fmt_start(v)),
             escape(v.description)
         ));
     }

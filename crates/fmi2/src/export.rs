@@ -341,15 +341,15 @@ impl Scalar for fmi2Real {
         if !v.is_finite() {
             return Err(format!("'{}' cannot be set to {v}: values must be finite", var.name));
         }
-        if let Kind::Real { min, max, .. } = var.kind {
-            if min.is_some_and(|lo| v < lo) || max.is_some_and(|hi| v > hi) {
-                return Err(format!(
-                    "'{}' = {v} is outside its range [{}, {}]",
-                    var.name,
-                    min.map_or("-inf".into(), |x| x.to_string()),
-                    max.map_or("inf".into(), |x| x.to_string())
-                ));
-            }
+        if let Kind::Real { min, max, .. } = var.kind
+            && (min.is_some_and(|lo| v < lo) || max.is_some_and(|hi| v > hi))
+        {
+            return Err(format!(
+                "'{}' = {v} is outside its range [{}, {}]",
+                var.name,
+                min.map_or("-inf".into(), |x| x.to_string()),
+                max.map_or("inf".into(), |x| x.to_string())
+            ));
         }
         m.check_real(var.value_reference, v).map_err(|e| format!("'{}' = {v} refused: {e}", var.name))
     }
@@ -374,15 +374,15 @@ impl Scalar for fmi2Integer {
         v
     }
     fn check<M: Model>(m: &M, var: &Variable, v: i32) -> Result<(), String> {
-        if let Kind::Integer { min, max, .. } = var.kind {
-            if min.is_some_and(|lo| v < lo) || max.is_some_and(|hi| v > hi) {
-                return Err(format!(
-                    "'{}' = {v} is outside its range [{}, {}]",
-                    var.name,
-                    min.unwrap_or(i32::MIN),
-                    max.unwrap_or(i32::MAX)
-                ));
-            }
+        if let Kind::Integer { min, max, .. } = var.kind
+            && (min.is_some_and(|lo| v < lo) || max.is_some_and(|hi| v > hi))
+        {
+            return Err(format!(
+                "'{}' = {v} is outside its range [{}, {}]",
+                var.name,
+                min.unwrap_or(i32::MIN),
+                max.unwrap_or(i32::MAX)
+            ));
         }
         m.check_integer(var.value_reference, v).map_err(|e| format!("'{}' = {v} refused: {e}", var.name))
     }
@@ -745,10 +745,10 @@ pub unsafe fn setup_experiment<M: Model>(
             return Err(format!("startTime {start_time} is not finite"));
         }
         let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
-        if let Some(s) = stop {
-            if !s.is_finite() || s < start_time {
-                return Err(format!("stopTime {s} is not a finite time after startTime {start_time}"));
-            }
+        if let Some(s) = stop
+            && (!s.is_finite() || s < start_time)
+        {
+            return Err(format!("stopTime {s} is not a finite time after startTime {start_time}"));
         }
         this.start_time = start_time;
         this.stop_time = stop;

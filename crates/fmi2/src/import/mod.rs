@@ -1,0 +1,303 @@
+//! Loading FMI 2.0 Co-Simulation FMUs through their C ABI.
+//!
+//! [`Fmu::open`] unpacks an `.fmu` (or takes an unpacked directory), reads its
+//! [`ModelDescription`], loads `binaries/<platform>/<modelIdentifier>.<ext>`
+//! and resolves all 34 functions once into [`Functions`]. [`Fmu::instantiate`]
+//! makes an [`Instance`] with safe, typed wrappers; any number of instances may
+//! share one loaded library (each is used by one thread at a time).
+//!
+//! ```no_run
+//! use fmi2::import::Fmu;
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let fmu = Fmu::open("target/fmu/NomotoShip.fmu")?;
+//! let heading = fmu.model_description().value_reference("heading")?;
+//! let mut ship = fmu.instantiate("ship", false)?;
+//! ship.setup_experiment(None, 0.0, Some(150.0))?;
+//! ship.enter_initialization_mode()?;
+//! ship.exit_initialization_mode()?;
+//! let mut psi = [0.0];
+//! for k in 0..15000 {
+//!     ship.do_step(k as f64 * 0.01, 0.01, true)?;
+//!     ship.get_real(&[heading], &mut psi)?;
+//! }
+//! ship.terminate()?;
+//! # Ok(()) }
+//! ```
+
+mod archive;
+mod description;
+mod error;
+pub mod functions;
+mod instance;
+mod logger;
+pub mod probe;
+
+use std::ffi::{CStr, CString};
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use libloading::Library;
+
+pub use description::{
+    Causality, CoSimulationInfo, DefaultExperiment, Dependency, DependencyKind, Initial, ModelDescription, Output,
+    ScalarVariable, VarKind, Variability,
+};
+pub use error::{CallError, Fmi2Ok, ImportError};
+pub use functions::Functions;
+pub use instance::{FmuState, Instance};
+pub use logger::{LOG_TARGET, LogMessage, MESSAGE_CAPACITY};
+
+/// The folder of `binaries/` for this platform, as named by FMI 2.0.
+pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_pointer_width = "64")) {
+    "linux64"
+} else if cfg!(target_os = "linux") {
+    "linux32"
+} else if cfg!(all(target_os = "windows", target_pointer_width = "64")) {
+    "win64"
+} else if cfg!(target_os = "windows") {
+    "win32"
+} else if cfg!(target_os = "macos") {
+    "darwin64"
+} else {
+    "unknown"
+};
+
+/// File extension of a shared library on this platform.
+const LIBRARY_EXTENSION: &str = std::env::consts::DLL_EXTENSION;
+
+/// A loaded FMU: its description, library and (for an archive) the extracted
+/// files. Cloning is cheap and shares the library.
+#[derive(Clone)]
+pub struct Fmu {
+    inner: Arc<Inner>,
+}
+
+/// Shared by the [`Fmu`] and all its instances. Fields drop in order: the
+/// library is unloaded before the extracted files are removed.
+pub(crate) struct Inner {
+    pub(crate) functions: Functions,
+    _library: Library,
+    pub(crate) description: ModelDescription,
+    source: PathBuf,
+    dir: PathBuf,
+    binary: PathBuf,
+    resource_uri: String,
+    pub(crate) guid_c: CString,
+    pub(crate) resource_uri_c: CString,
+    pub(crate) live_instances: AtomicUsize,
+    _temp: Option<tempfile::TempDir>,
+}
+
+impl std::fmt::Debug for Fmu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Fmu")
+            .field("source", &self.inner.source)
+            .field("model", &self.inner.description.display_name())
+            .field("dir", &self.inner.dir)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Fmu {
+    /// Opens an `.fmu` archive (extracted into a fresh temporary directory,
+    /// removed when the last user drops) or an unpacked FMU directory, reads
+    /// its modelDescription and loads its Co-Simulation library.
+    pub fn open(path: impl AsRef<Path>) -> Result<Self, ImportError> {
+        let source = path.as_ref().to_path_buf();
+        let unpacked = archive::unpack(&source)?;
+        let dir = unpacked.dir;
+
+        let md_path = dir.join("modelDescription.xml");
+        if !md_path.is_file() {
+            return Err(ImportError::NoModelDescription { path: source });
+        }
+        // Errors name the file as seen from the user's path, not the temp dir.
+        let md_name = source.join("modelDescription.xml");
+        let bytes =
+            fs::read(&md_path).map_err(|e| ImportError::Io { path: md_name.clone(), action: "read", source: e })?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+            ImportError::Xml {
+                file: md_name.clone(),
+                line: valid.iter().filter(|&&b| b == b'\n').count() + 1,
+                column: 1 + valid.iter().rev().take_while(|&&b| b != b'\n').filter(|&&b| b & 0xC0 != 0x80).count(),
+                message: "the file is not valid UTF-8".into(),
+            }
+        })?;
+        let description = ModelDescription::parse_named(&text, &md_name)?;
+        let Some(cs) = &description.co_simulation else {
+            return Err(ImportError::NoCoSimulation { file: md_name, model: description.model_name.clone() });
+        };
+
+        let platform_dir = dir.join("binaries").join(PLATFORM);
+        let file_name = format!("{}.{LIBRARY_EXTENSION}", cs.model_identifier);
+        let binary = platform_dir.join(&file_name);
+        // Errors name the binary as seen from the user's path.
+        let shown = source.join("binaries").join(PLATFORM).join(&file_name);
+        if !binary.is_file() {
+            let mut found: Vec<String> = fs::read_dir(&platform_dir)
+                .map(|rd| rd.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+                .unwrap_or_default();
+            found.sort();
+            return Err(ImportError::MissingBinary {
+                path: shown,
+                model_identifier: cs.model_identifier.clone(),
+                found,
+            });
+        }
+
+        let library = load_library(&binary, &shown)?;
+        // SAFETY: the library declares itself an FMI 2.0 Co-Simulation FMU, whose
+        // exported functions have the signatures of fmi2FunctionTypes.h.
+        let functions = unsafe { Functions::load(&library, &shown)? };
+        // SAFETY: fmi2GetVersion takes no argument and returns a static string.
+        let version = unsafe { (functions.fmi2GetVersion)() };
+        let version = if version.is_null() {
+            None
+        } else {
+            // SAFETY: a non-NULL result is a NUL-terminated static string.
+            Some(unsafe { CStr::from_ptr(version) }.to_string_lossy().into_owned())
+        };
+        if version.as_deref() != Some("2.0") {
+            return Err(ImportError::BadBinary {
+                path: shown,
+                message: format!(
+                    "fmi2GetVersion returned {}, not \"2.0\"",
+                    version.map_or("NULL".into(), |v| format!("\"{v}\""))
+                ),
+            });
+        }
+
+        let resource_uri = archive::file_uri(&dir.join("resources"));
+        let invalid = |what: &str| ImportError::InvalidArgument {
+            message: format!("the {what} of '{}' contains a NUL byte", source.display()),
+        };
+        let guid_c = CString::new(description.guid.clone()).map_err(|_| invalid("guid"))?;
+        let resource_uri_c = CString::new(resource_uri.clone()).map_err(|_| invalid("resource location"))?;
+        Ok(Self {
+            inner: Arc::new(Inner {
+                functions,
+                _library: library,
+                description,
+                source,
+                dir,
+                binary,
+                resource_uri,
+                guid_c,
+                resource_uri_c,
+                live_instances: AtomicUsize::new(0),
+                _temp: unpacked.temp,
+            }),
+        })
+    }
+
+    /// An FMU whose functions are given directly (a mock written in Rust).
+    #[cfg(all(test, unix))]
+    pub(crate) fn from_functions(description: ModelDescription, functions: Functions, dir: PathBuf) -> Self {
+        let resource_uri = archive::file_uri(&dir.join("resources"));
+        Self {
+            inner: Arc::new(Inner {
+                functions,
+                _library: libloading::os::unix::Library::this().into(),
+                guid_c: CString::new(description.guid.clone()).unwrap(),
+                resource_uri_c: CString::new(resource_uri.clone()).unwrap(),
+                description,
+                source: dir.clone(),
+                binary: dir.clone(),
+                dir,
+                resource_uri,
+                live_instances: AtomicUsize::new(0),
+                _temp: None,
+            }),
+        }
+    }
+
+    /// The parsed `modelDescription.xml`.
+    pub fn model_description(&self) -> &ModelDescription {
+        &self.inner.description
+    }
+
+    /// The resolved FMI functions (for calling them directly, e.g. in tests).
+    pub fn functions(&self) -> &Functions {
+        &self.inner.functions
+    }
+
+    /// The path given to [`Fmu::open`].
+    pub fn path(&self) -> &Path {
+        &self.inner.source
+    }
+
+    /// The directory holding the FMU's files (a temporary one for an archive).
+    pub fn unpacked_dir(&self) -> &Path {
+        &self.inner.dir
+    }
+
+    /// The loaded shared library.
+    pub fn binary_path(&self) -> &Path {
+        &self.inner.binary
+    }
+
+    /// The `fmuResourceLocation` passed to `fmi2Instantiate`
+    /// (`file:///…/resources`, percent-escaped).
+    pub fn resource_uri(&self) -> &str {
+        &self.inner.resource_uri
+    }
+
+    /// What `fmi2GetTypesPlatform` returns ("default" for a standard FMU).
+    pub fn types_platform(&self) -> String {
+        // SAFETY: takes no argument and returns a static string or NULL.
+        let p = unsafe { (self.inner.functions.fmi2GetTypesPlatform)() };
+        if p.is_null() {
+            String::new()
+        } else {
+            // SAFETY: a non-NULL result is a NUL-terminated static string.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    }
+
+    /// Number of instances of this loaded library alive now.
+    pub fn live_instances(&self) -> usize {
+        self.inner.live_instances.load(Ordering::Acquire)
+    }
+
+    /// Creates a Co-Simulation instance (`fmi2Instantiate` with the GUID and
+    /// resource location of this FMU, `visible = false`).
+    pub fn instantiate(&self, instance_name: &str, logging_on: bool) -> Result<Instance, ImportError> {
+        Instance::new(Arc::clone(&self.inner), instance_name, logging_on)
+    }
+}
+
+/// Loads a shared library, resolving all its symbols now so that a missing
+/// dependency shows here rather than in the middle of a simulation. Errors
+/// name `shown`.
+fn load_library(path: &Path, shown: &Path) -> Result<Library, ImportError> {
+    #[cfg(unix)]
+    {
+        use libloading::os::unix::{Library as UnixLibrary, RTLD_LOCAL, RTLD_NOW};
+        // SAFETY: loading runs the library's initialisers; an FMU's library is
+        // trusted to be a well-behaved shared object, which is all any FMI
+        // importer can rely on.
+        unsafe { UnixLibrary::open(Some(path), RTLD_NOW | RTLD_LOCAL) }
+            .map(Library::from)
+            .map_err(|source| ImportError::Load { path: shown.to_path_buf(), source })
+    }
+    #[cfg(not(unix))]
+    {
+        // SAFETY: as above, the FMU's library is trusted to initialise soundly.
+        unsafe { Library::new(path) }.map_err(|source| ImportError::Load { path: shown.to_path_buf(), source })
+    }
+}
+
+// `Fmu` is shared between threads: everything in `Inner` is immutable after
+// `open` (or atomic), and the functions an `Fmu` calls itself (fmi2GetVersion,
+// fmi2GetTypesPlatform, fmi2Instantiate) are thread-safe for an FMU that may be
+// instantiated more than once per process.
+const _: () = {
+    const fn send_sync<T: Send + Sync>() {}
+    send_sync::<Fmu>();
+};
+
+#[cfg(test)]
+mod tests;
