@@ -7,6 +7,10 @@ feedthrough), set the plant input, then step all three. No start value is set:
 every FMU's defaults are the paper scenario.
 
     python examples/paper_scenario_fmpy.py [--fmu-dir target/fmu] [--law 1|2|3] [--csv out.csv]
+
+As a module: `run(fmu_dir, law, t_end, step, params, on_sample)` returns
+(metrics, samples); `ClosedLoop` exposes the single steps (sample, step, FMU
+states) for tests that need more control.
 """
 
 import argparse
@@ -20,97 +24,174 @@ from fmpy.fmi2 import FMU2Slave
 
 LAWS = {1: "SVM + L2-gain", 2: "PD", 3: "SVM + inverse dynamics"}
 
+# Columns of a sample, as in the CSV and the Rust example's CSV.
+COLUMNS = ("time", "heading", "yaw_rate", "rudder_angle", "rudder_command", "heading_desired", "yaw_rate_desired")
+
 
 class Unit:
-    """One FMU instance with its value references looked up by name."""
+    """One FMU instance with its value references looked up by name.
 
-    def __init__(self, path, name):
+    `unzip_dir` reuses an extracted FMU (otherwise the FMU is extracted here and
+    removed on close); `callbacks` is passed to fmi2Instantiate (fmpy's default
+    logger prints to the console)."""
+
+    def __init__(self, path, name, unzip_dir=None, callbacks=None):
         self.md = read_model_description(path)
-        self.dir = extract(path)
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.owns_dir = unzip_dir is None
+        self.dir = extract(path) if unzip_dir is None else unzip_dir
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.vr = {n: v.valueReference for n, v in self.vars.items()}
         self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
                                modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self.slave.instantiate()
+        self.slave.instantiate(callbacks=callbacks)
 
     def refs(self, *names):
         return [self.vr[n] for n in names]
 
+    def set(self, name, value):
+        """Sets one variable by name with the setter of its type."""
+        var = self.vars[name]
+        if var.type == "Boolean":
+            self.slave.setBoolean([var.valueReference], [bool(value)])
+        elif var.type == "Integer":
+            self.slave.setInteger([var.valueReference], [int(value)])
+        else:
+            self.slave.setReal([var.valueReference], [float(value)])
+
     def close(self):
-        self.slave.terminate()
+        try:
+            self.slave.terminate()
+        except Exception:
+            pass  # an instance in the error state cannot terminate; free it anyway
         self.slave.freeInstance()
-        shutil.rmtree(self.dir, ignore_errors=True)
+        if self.owns_dir:
+            shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def run(fmu_dir, law=1, t_end=150.0, step=0.01, params=None, on_sample=None):
-    """Runs the closed loop; returns the SPEC §4 metrics and the samples."""
-    ship = Unit(os.path.join(fmu_dir, "NomotoShip.fmu"), "ship")
-    ctl = Unit(os.path.join(fmu_dir, "CourseController.fmu"), "controller")
-    ref = Unit(os.path.join(fmu_dir, "HeadingReference.fmu"), "reference")
-    units = (ship, ctl, ref)
-    try:
-        for u in units:
-            u.slave.setupExperiment(startTime=0.0, stopTime=t_end)
-            u.slave.enterInitializationMode()
-        if law != 1:
-            ctl.slave.setInteger(ctl.refs("law"), [law])
-        for (unit, name), value in (params or {}).items():
-            u = {"ship": ship, "controller": ctl, "reference": ref}[unit]
-            var = next(v for v in u.md.modelVariables if v.name == name)
-            if var.type == "Boolean":
-                u.slave.setBoolean([var.valueReference], [bool(value)])
-            elif var.type == "Integer":
-                u.slave.setInteger([var.valueReference], [int(value)])
-            else:
-                u.slave.setReal([var.valueReference], [float(value)])
-        for u in units:
-            u.slave.exitInitializationMode()
+class ClosedLoop:
+    """The three FMUs, initialized, with the master's two operations per step:
+    `sample(t)` (read outputs at t, feed the controller, read δ_c, feed the ship;
+    returns the sample tuple of COLUMNS) and `step(t, h)` (doStep all three).
 
-        ref_out = ref.refs("heading_desired", "yaw_rate_desired", "yaw_accel_desired")
-        ship_out = ship.refs("heading", "yaw_rate", "rudder_angle")
-        ctl_in = ctl.refs("heading_desired", "yaw_rate_desired", "yaw_accel_desired", "heading", "yaw_rate", "rudder_angle")
-        ctl_out = ctl.refs("rudder_command")
-        ship_in = ship.refs("rudder_command")
+    `params` maps (unit, name) to a start value, unit one of "ship",
+    "controller", "reference"; `unzip_dirs` maps a model identifier to an
+    extracted FMU to reuse; `names` prefixes the instance names."""
 
+    def __init__(self, fmu_dir, law=1, t_end=150.0, params=None, callbacks=None, unzip_dirs=None, names=""):
+        unzip_dirs = unzip_dirs or {}
+        self.units = {}
+        try:
+            for key, model in (("ship", "NomotoShip"), ("controller", "CourseController"),
+                               ("reference", "HeadingReference")):
+                self.units[key] = Unit(os.path.join(fmu_dir, model + ".fmu"), names + key,
+                                       unzip_dir=unzip_dirs.get(model), callbacks=callbacks)
+            self.ship, self.ctl, self.ref = (self.units[k] for k in ("ship", "controller", "reference"))
+            for u in self.units.values():
+                u.slave.setupExperiment(startTime=0.0, stopTime=t_end)
+                u.slave.enterInitializationMode()
+            if law != 1:
+                self.ctl.set("law", law)
+            for (unit, name), value in (params or {}).items():
+                self.units[unit].set(name, value)
+            for u in self.units.values():
+                u.slave.exitInitializationMode()
+        except BaseException:
+            self.close()
+            raise
+        self.ref_out = self.ref.refs("heading_desired", "yaw_rate_desired", "yaw_accel_desired")
+        self.ship_out = self.ship.refs("heading", "yaw_rate", "rudder_angle")
+        self.ctl_in = self.ctl.refs("heading_desired", "yaw_rate_desired", "yaw_accel_desired", "heading",
+                                    "yaw_rate", "rudder_angle")
+        self.ctl_out = self.ctl.refs("rudder_command")
+        self.ship_in = self.ship.refs("rudder_command")
+
+    def sample(self, t):
+        psi_d, r_d, a_d = self.ref.slave.getReal(self.ref_out)
+        psi, r, delta = self.ship.slave.getReal(self.ship_out)
+        self.ctl.slave.setReal(self.ctl_in, [psi_d, r_d, a_d, psi, r, delta])
+        (dc,) = self.ctl.slave.getReal(self.ctl_out)
+        self.ship.slave.setReal(self.ship_in, [dc])
+        return (t, psi, r, delta, dc, psi_d, r_d)
+
+    def step(self, t, h):
+        for u in (self.ship, self.ctl, self.ref):
+            u.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+
+    def get_states(self):
+        """fmi2GetFMUstate of all three, as a dict by unit."""
+        return {k: u.slave.getFMUstate() for k, u in self.units.items()}
+
+    def set_states(self, states):
+        for k, s in states.items():
+            self.units[k].slave.setFMUstate(s)
+
+    def free_states(self, states):
+        for k, s in states.items():
+            self.units[k].slave.freeFMUstate(s)
+
+    def close(self):
+        for u in self.units.values():
+            u.close()
+        self.units = {}
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def metrics(samples, step):
+    """The SPEC §4 metrics of a list of samples (tuples of COLUMNS)."""
+    sq_r = sq_e = iae = max_dc = max_d = tv = 0.0
+    prev_dc = None
+    for (_, psi, r, delta, dc, psi_d, r_d) in samples:
+        e = psi_d - psi
+        sq_r += (r_d - r) ** 2
+        sq_e += e * e
+        iae += abs(e) * step
+        max_dc = max(max_dc, abs(dc))
+        max_d = max(max_d, abs(delta))
+        if prev_dc is not None:
+            tv += abs(dc - prev_dc)
+        prev_dc = dc
+    n = len(samples)
+    return {
+        "yaw_rate_rmse": math.sqrt(sq_r / n),
+        "heading_rmse": math.sqrt(sq_e / n),
+        "heading_iae": iae,
+        "max_abs_rudder_command": max_dc,
+        "max_abs_rudder_angle": max_d,
+        "rudder_command_total_variation": tv,
+    }
+
+
+def run(fmu_dir, law=1, t_end=150.0, step=0.01, params=None, on_sample=None, **loop_options):
+    """Runs the closed loop; returns the SPEC §4 metrics and the samples.
+
+    Samples are taken at t_k = k·step, k = 0..round(t_end/step); `on_sample` is
+    called with each one (it may raise to stop the run early). `loop_options`
+    go to ClosedLoop (callbacks, unzip_dirs, names)."""
+    with ClosedLoop(fmu_dir, law, t_end, params, **loop_options) as loop:
         n = round(t_end / step)
-        sq_r = sq_e = iae = max_dc = max_d = tv = 0.0
-        prev_dc = None
         samples = []
         for k in range(n + 1):
             t = k * step
-            psi_d, r_d, a_d = ref.slave.getReal(ref_out)
-            psi, r, delta = ship.slave.getReal(ship_out)
-            ctl.slave.setReal(ctl_in, [psi_d, r_d, a_d, psi, r, delta])
-            (dc,) = ctl.slave.getReal(ctl_out)
-            ship.slave.setReal(ship_in, [dc])
-            e = psi_d - psi
-            sq_r += (r_d - r) ** 2
-            sq_e += e * e
-            iae += abs(e) * step
-            max_dc = max(max_dc, abs(dc))
-            max_d = max(max_d, abs(delta))
-            if prev_dc is not None:
-                tv += abs(dc - prev_dc)
-            prev_dc = dc
-            sample = (t, psi, r, delta, dc, psi_d, r_d)
+            sample = loop.sample(t)
             samples.append(sample)
             if on_sample:
                 on_sample(sample)
             if k == n:
                 break
-            for u in units:
-                u.slave.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-        metrics = {
-            "yaw_rate_rmse": math.sqrt(sq_r / (n + 1)),
-            "heading_rmse": math.sqrt(sq_e / (n + 1)),
-            "heading_iae": iae,
-            "max_abs_rudder_command": max_dc,
-            "max_abs_rudder_angle": max_d,
-            "rudder_command_total_variation": tv,
-        }
-        return metrics, samples
-    finally:
-        for u in units:
-            u.close()
+            loop.step(t, step)
+    return metrics(samples, step), samples
+
+
+def write_csv(path, samples):
+    with open(path, "w") as f:
+        f.write(",".join(COLUMNS) + "\n")
+        for s in samples:
+            f.write(",".join(repr(x) for x in s) + "\n")
 
 
 def main():
@@ -126,10 +207,7 @@ def main():
         print(f"{law} {LAWS[law]:<24} {m['yaw_rate_rmse']:>14.6f} {m['heading_rmse']:>13.6f} {m['heading_iae']:>9.4f} "
               f"{math.degrees(m['max_abs_rudder_command']):>9.2f} {m['rudder_command_total_variation']:>9.4f}")
         if args.csv:
-            with open(args.csv, "w") as f:
-                f.write("time,heading,yaw_rate,rudder_angle,rudder_command,heading_desired,yaw_rate_desired\n")
-                for s in samples:
-                    f.write(",".join(repr(x) for x in s) + "\n")
+            write_csv(args.csv, samples)
 
 
 if __name__ == "__main__":
