@@ -1,7 +1,15 @@
 //! helmsman: ship course-keeping control as FMI 2.0 co-simulation units.
 //!
-//! The build script packages the FMUs into `target/fmu/`; this library will
-//! hold the co-simulation master, scenarios, metrics and PSO.
+//! The build script packages the FMUs into `target/fmu/`. This library holds
+//! the co-simulation master that loads them through the FMI C ABI
+//! ([`master`]), scenario files ([`scenario`]), PSO tuning ([`pso`]) and plots
+//! ([`plot`]); the `helmsman` binary is its command line.
+
+pub mod master;
+pub mod plot;
+pub mod pso;
+pub mod scenario;
+pub mod tune;
 
 /// Where the build script put the packaged FMUs.
 pub mod fmus {
@@ -17,5 +25,10 @@ pub mod fmus {
     /// The `.fmu` of a model identifier, e.g. `NomotoShip`.
     pub fn path(model_identifier: &str) -> Option<PathBuf> {
         ALL.iter().find(|(id, _)| *id == model_identifier).map(|(_, p)| PathBuf::from(p))
+    }
+
+    /// The folder holding them (`target/fmu`).
+    pub fn dir() -> PathBuf {
+        PathBuf::from(ALL[0].1).parent().map(PathBuf::from).unwrap_or_default()
     }
 }

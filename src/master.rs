@@ -1,0 +1,433 @@
+//! The co-simulation master: FMU instances loaded through the FMI 2.0 C ABI,
+//! connected as a scenario says, stepped with a fixed communication step in
+//! Gauss-Seidel or Jacobi coupling, with the metrics of SPEC §4.
+//!
+//! Everything that needs a name is resolved once in [`System::new`]; a run does
+//! no lookups, hashing or allocation per step (batched `fmi2GetReal` and
+//! `fmi2SetReal` per instance and dependency level).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow, bail};
+use fmi2::import::{Causality, Fmu, Instance, VarKind};
+use models::{Metrics, MetricsAccumulator, Sample};
+
+use crate::scenario::{Coupling, Scenario, Value};
+
+/// Where the project's FMUs are looked up by model identifier: `HELMSMAN_FMU_DIR`
+/// if set, else the folder the build script packaged them into.
+pub fn default_fmu_dir() -> PathBuf {
+    match std::env::var_os("HELMSMAN_FMU_DIR") {
+        Some(d) => PathBuf::from(d),
+        None => crate::fmus::dir(),
+    }
+}
+
+/// Loaded FMUs shared by many systems (one unzip and dlopen per file).
+#[derive(Default, Clone)]
+pub struct FmuCache {
+    fmu_dir: PathBuf,
+    loaded: HashMap<PathBuf, Fmu>,
+}
+
+impl FmuCache {
+    /// A cache resolving model identifiers in `fmu_dir`.
+    pub fn new(fmu_dir: impl Into<PathBuf>) -> Self {
+        FmuCache { fmu_dir: fmu_dir.into(), loaded: HashMap::new() }
+    }
+
+    /// The FMU of a scenario entry: a model identifier of `fmu_dir` or a path.
+    pub fn get(&mut self, spec: &str, base_dir: Option<&Path>) -> Result<Fmu> {
+        let path = if spec.ends_with(".fmu") || spec.contains('/') {
+            let p = PathBuf::from(spec);
+            match base_dir {
+                Some(b) if p.is_relative() => b.join(p),
+                _ => p,
+            }
+        } else {
+            self.fmu_dir.join(format!("{spec}.fmu"))
+        };
+        if let Some(f) = self.loaded.get(&path) {
+            return Ok(f.clone());
+        }
+        if !path.exists() {
+            bail!(
+                "FMU '{spec}' not found at {} (build the FMUs with `cargo build --release`, or pass --fmu-dir)",
+                path.display()
+            );
+        }
+        let fmu = Fmu::open(&path).with_context(|| format!("cannot load FMU {}", path.display()))?;
+        self.loaded.insert(path, fmu.clone());
+        Ok(fmu)
+    }
+}
+
+/// A resolved `instance.variable`, to set a value without name lookups.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Target {
+    unit: usize,
+    vr: u32,
+    kind: Base,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Base {
+    Real,
+    Integer,
+    Boolean,
+}
+
+struct Unit {
+    name: String,
+    instance: Instance,
+}
+
+/// One batched read of several outputs of one instance into value slots.
+struct Read {
+    unit: usize,
+    vrs: Vec<u32>,
+    slots: Vec<usize>,
+    buf: Vec<f64>,
+}
+
+/// One batched write of several inputs of one instance from value slots.
+struct Write {
+    unit: usize,
+    vrs: Vec<u32>,
+    slots: Vec<usize>,
+    buf: Vec<f64>,
+}
+
+/// The reads, then the writes, of one dependency level.
+struct Level {
+    reads: Vec<Read>,
+    writes: Vec<Write>,
+}
+
+/// A co-simulation of connected FMU instances.
+pub struct System {
+    scenario: Scenario,
+    units: Vec<Unit>,
+    levels: Vec<Level>,
+    /// Reads of the recorded columns (the six signals, then the extras).
+    record: Vec<Read>,
+    values: Vec<f64>,
+    columns: Vec<String>,
+    parameters: Vec<(Target, Value, String)>,
+    runs: usize,
+}
+
+fn base_of(kind: &VarKind) -> Option<Base> {
+    match kind {
+        VarKind::Real { .. } => Some(Base::Real),
+        VarKind::Integer { .. } | VarKind::Enumeration { .. } => Some(Base::Integer),
+        VarKind::Boolean { .. } => Some(Base::Boolean),
+        VarKind::String { .. } => None,
+    }
+}
+
+/// Groups (unit, vr, slot) triples into one batch per unit, keeping first-seen order.
+fn batches(items: &[(usize, u32, usize)]) -> Vec<(usize, Vec<u32>, Vec<usize>)> {
+    let mut out: Vec<(usize, Vec<u32>, Vec<usize>)> = Vec::new();
+    for &(u, vr, slot) in items {
+        match out.iter_mut().find(|b| b.0 == u) {
+            Some(b) => {
+                b.1.push(vr);
+                b.2.push(slot);
+            }
+            None => out.push((u, vec![vr], vec![slot])),
+        }
+    }
+    out
+}
+
+impl System {
+    /// Loads and instantiates every FMU of `scenario`, resolves connections,
+    /// parameters and recorded columns (`extra_columns` are `instance.variable`
+    /// references recorded after the six signals), and plans the propagation.
+    pub fn new(scenario: &Scenario, cache: &mut FmuCache, extra_columns: &[String]) -> Result<System> {
+        Self::build(scenario, cache, extra_columns).with_context(|| match &scenario.source {
+            Some(p) => format!("scenario file {}", p.display()),
+            None => "the built-in paper scenario".to_string(),
+        })
+    }
+
+    fn build(scenario: &Scenario, cache: &mut FmuCache, extra_columns: &[String]) -> Result<System> {
+        scenario.check()?;
+        let mut units = Vec::new();
+        for entry in &scenario.fmus {
+            let fmu = cache.get(&entry.fmu, scenario.base_dir.as_deref())?;
+            let instance = fmu
+                .instantiate(&entry.name, false)
+                .with_context(|| format!("cannot instantiate '{}' ({})", entry.name, entry.fmu))?;
+            units.push(Unit { name: entry.name.clone(), instance });
+        }
+        let mut sys = System {
+            scenario: scenario.clone(),
+            units,
+            levels: Vec::new(),
+            record: Vec::new(),
+            values: Vec::new(),
+            columns: Vec::new(),
+            parameters: Vec::new(),
+            runs: 0,
+        };
+        for (name, value) in &scenario.parameters {
+            let t = sys.resolve(name).context("in [parameters]")?;
+            sys.check_value(t, *value, name)?;
+            sys.parameters.push((t, *value, name.clone()));
+        }
+        sys.plan_connections()?;
+        let mut recorded: Vec<String> = scenario.signals.columns().iter().map(|(_, v)| v.to_string()).collect();
+        recorded.extend(extra_columns.iter().cloned());
+        let mut items = Vec::new();
+        for r in &recorded {
+            let t = sys.resolve(r).with_context(|| format!("recorded column '{r}'"))?;
+            if t.kind != Base::Real {
+                bail!("recorded column '{r}' is not a Real variable");
+            }
+            items.push((t.unit, t.vr, sys.values.len()));
+            sys.values.push(0.0);
+        }
+        sys.record = batches(&items)
+            .into_iter()
+            .map(|(unit, vrs, slots)| Read { unit, buf: vec![0.0; vrs.len()], vrs, slots })
+            .collect();
+        sys.columns = scenario
+            .signals
+            .columns()
+            .iter()
+            .map(|(c, _)| c.to_string())
+            .chain(extra_columns.iter().cloned())
+            .collect();
+        Ok(sys)
+    }
+
+    /// The scenario this system runs.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Names of the recorded columns, in the order `run` passes them.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Resolves `instance.variable` to a [`Target`], with a clear error for an
+    /// unknown instance or variable.
+    pub fn resolve(&self, reference: &str) -> Result<Target> {
+        let (unit, var) = self.scenario.split(reference)?;
+        let md = self.units[unit].instance.model_description();
+        let v = md.variable(var).map_err(|e| anyhow!("'{reference}': {e}"))?;
+        let kind =
+            base_of(&v.kind).ok_or_else(|| anyhow!("'{reference}' is a String variable, which is not supported"))?;
+        Ok(Target { unit, vr: v.value_reference, kind })
+    }
+
+    fn check_value(&self, t: Target, value: Value, name: &str) -> Result<()> {
+        match (t.kind, value) {
+            (Base::Integer, Value::Real(x)) if x.fract() != 0.0 => bail!("'{name}' is an Integer variable, {x} is not"),
+            (Base::Boolean, Value::Real(_)) => bail!("'{name}' is a Boolean variable: use true or false"),
+            (Base::Boolean, Value::Int(i)) if i != 0 && i != 1 => {
+                bail!("'{name}' is a Boolean variable: use true or false")
+            }
+            _ => Ok(()),
+        }
+    }
+
+    fn apply(&mut self, t: Target, value: Value, name: &str) -> Result<()> {
+        let inst = &mut self.units[t.unit].instance;
+        let r = match t.kind {
+            Base::Real => inst.set_real(&[t.vr], &[value.as_f64()]),
+            Base::Integer => inst.set_integer(&[t.vr], &[value.as_f64() as i32]),
+            Base::Boolean => inst.set_boolean(&[t.vr], &[value.as_f64() != 0.0]),
+        };
+        r.map(|_| ()).map_err(|e| anyhow!("cannot set '{name}' = {}: {e}", value.as_f64()))
+    }
+
+    /// Splits the connections into dependency levels: a connection from an output
+    /// that depends (ModelStructure) on an input fed by another connection comes
+    /// after that connection. Jacobi coupling uses one level for all.
+    fn plan_connections(&mut self) -> Result<()> {
+        let conns = self.scenario.connections.clone();
+        let mut ends = Vec::new();
+        for c in &conns {
+            let from = self.resolve(&c.from).context("in a [[connection]]")?;
+            let to = self.resolve(&c.to).context("in a [[connection]]")?;
+            let md_from = self.units[from.unit].instance.model_description();
+            let md_to = self.units[to.unit].instance.model_description();
+            let vf =
+                md_from.variables.iter().find(|v| v.value_reference == from.vr && base_of(&v.kind) == Some(from.kind));
+            let vt = md_to.variables.iter().find(|v| v.value_reference == to.vr && base_of(&v.kind) == Some(to.kind));
+            if vt.is_some_and(|v| v.causality != Causality::Input) {
+                bail!("connection {} → {}: '{}' is not an input", c.from, c.to, c.to);
+            }
+            if vf.is_some_and(|v| !matches!(v.causality, Causality::Output | Causality::Local)) {
+                bail!("connection {} → {}: '{}' is not an output", c.from, c.to, c.from);
+            }
+            if from.kind != Base::Real || to.kind != Base::Real {
+                bail!("connection {} → {}: only Real variables can be connected", c.from, c.to);
+            }
+            ends.push((from, to));
+        }
+        // Which inputs each connection's source output depends on.
+        let depends = |sys: &System, from: Target, input: Target| -> bool {
+            if from.unit != input.unit {
+                return false;
+            }
+            let md = sys.units[from.unit].instance.model_description();
+            match md.outputs.iter().find(|o| o.value_reference == from.vr) {
+                Some(o) => o.dependencies.as_ref().is_none_or(|d| d.iter().any(|d| d.value_reference == input.vr)),
+                None => true,
+            }
+        };
+        let n = ends.len();
+        let mut level = vec![0usize; n];
+        if self.scenario.simulation.coupling == Coupling::GaussSeidel {
+            // Longest-path layering; more than n rounds of change means a cycle.
+            for round in 0..=n {
+                let mut changed = false;
+                for i in 0..n {
+                    for j in 0..n {
+                        if depends(self, ends[i].0, ends[j].1) && level[i] < level[j] + 1 {
+                            level[i] = level[j] + 1;
+                            changed = true;
+                        }
+                    }
+                }
+                if !changed {
+                    break;
+                }
+                if round == n {
+                    bail!(
+                        "the connections form an algebraic loop through direct feedthrough; use coupling = \"jacobi\""
+                    );
+                }
+            }
+        }
+        self.values = vec![0.0; n];
+        let depth = level.iter().copied().max().map_or(0, |m| m + 1);
+        for l in 0..depth {
+            let reads: Vec<(usize, u32, usize)> =
+                (0..n).filter(|i| level[*i] == l).map(|i| (ends[i].0.unit, ends[i].0.vr, i)).collect();
+            let writes: Vec<(usize, u32, usize)> =
+                (0..n).filter(|i| level[*i] == l).map(|i| (ends[i].1.unit, ends[i].1.vr, i)).collect();
+            self.levels.push(Level {
+                reads: batches(&reads)
+                    .into_iter()
+                    .map(|(unit, vrs, slots)| Read { unit, buf: vec![0.0; vrs.len()], vrs, slots })
+                    .collect(),
+                writes: batches(&writes)
+                    .into_iter()
+                    .map(|(unit, vrs, slots)| Write { unit, buf: vec![0.0; vrs.len()], vrs, slots })
+                    .collect(),
+            });
+        }
+        Ok(())
+    }
+
+    fn read(units: &mut [Unit], values: &mut [f64], reads: &mut [Read]) -> Result<()> {
+        for r in reads {
+            let u = &mut units[r.unit];
+            u.instance.get_real(&r.vrs, &mut r.buf).map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+            for (slot, v) in r.slots.iter().zip(&r.buf) {
+                values[*slot] = *v;
+            }
+        }
+        Ok(())
+    }
+
+    fn write(units: &mut [Unit], values: &[f64], writes: &mut [Write]) -> Result<()> {
+        for w in writes {
+            for (b, slot) in w.buf.iter_mut().zip(&w.slots) {
+                *b = values[*slot];
+            }
+            let u = &mut units[w.unit];
+            u.instance.set_real(&w.vrs, &w.buf).map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+        }
+        Ok(())
+    }
+
+    /// Passes outputs to inputs at the current communication point.
+    fn propagate(&mut self) -> Result<()> {
+        for level in &mut self.levels {
+            Self::read(&mut self.units, &mut self.values, &mut level.reads)?;
+            Self::write(&mut self.units, &self.values, &mut level.writes)?;
+        }
+        Ok(())
+    }
+
+    /// Runs the scenario once with `overrides` applied after its parameters, and
+    /// calls `on_sample(t, columns)` at every communication point (t = start …
+    /// stop inclusive). The instances are reset and reused across runs.
+    pub fn run(&mut self, overrides: &[(Target, Value)], mut on_sample: impl FnMut(f64, &[f64])) -> Result<Metrics> {
+        let sim = self.scenario.simulation.clone();
+        let n = sim.steps()?;
+        if self.runs > 0 {
+            for u in &mut self.units {
+                u.instance.reset().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+            }
+        }
+        self.runs += 1;
+        for u in &mut self.units {
+            let name = &u.name;
+            u.instance
+                .setup_experiment(None, sim.start, Some(sim.stop))
+                .map_err(|e| anyhow!("instance '{name}': {e}"))?;
+            u.instance.enter_initialization_mode().map_err(|e| anyhow!("instance '{name}': {e}"))?;
+        }
+        let params = std::mem::take(&mut self.parameters);
+        let applied = params.iter().try_for_each(|(t, v, name)| self.apply(*t, *v, name));
+        self.parameters = params;
+        applied?;
+        for (t, v) in overrides {
+            self.check_value(*t, *v, "override")?;
+            let name = format!("{}.vr{}", self.units[t.unit].name, t.vr);
+            self.apply(*t, *v, &name)?;
+        }
+        for u in &mut self.units {
+            u.instance.exit_initialization_mode().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+        }
+
+        let mut metrics = MetricsAccumulator::new(sim.step);
+        let mut row = vec![0.0; self.columns.len()];
+        let recorded_base = self.scenario.connections.len();
+        for k in 0..=n {
+            let t = sim.start + k as f64 * sim.step;
+            // Jacobi records what was passed on (outputs before this point's
+            // inputs are set); Gauss-Seidel records the settled values.
+            if sim.coupling == Coupling::Jacobi {
+                Self::read(&mut self.units, &mut self.values, &mut self.record)?;
+                self.propagate()?;
+            } else {
+                self.propagate()?;
+                Self::read(&mut self.units, &mut self.values, &mut self.record)?;
+            }
+            row.copy_from_slice(&self.values[recorded_base..]);
+            metrics.push(&Sample {
+                time: t,
+                heading: row[0],
+                yaw_rate: row[1],
+                rudder_angle: row[2],
+                rudder_command: row[3],
+                heading_desired: row[4],
+                yaw_rate_desired: row[5],
+                ..Sample::default()
+            });
+            on_sample(t, &row);
+            if k == n {
+                break;
+            }
+            for u in &mut self.units {
+                u.instance
+                    .do_step(t, sim.step, true)
+                    .map_err(|e| anyhow!("instance '{}' at t = {t} s: {e}", u.name))?;
+            }
+        }
+        for u in &mut self.units {
+            u.instance.terminate().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+        }
+        Ok(metrics.finish())
+    }
+}

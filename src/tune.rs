@@ -1,0 +1,212 @@
+//! PSO tuning as an outer loop over co-simulations: every fitness evaluation is
+//! one run of the scenario through the FMUs. Each worker thread takes a
+//! [`System`] from a pool (instances are reset and reused, never re-created per
+//! evaluation), so the result depends only on the seed, not on the threads.
+
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
+use anyhow::{Result, anyhow, bail};
+use fmi2::import::VarKind;
+use models::Metrics;
+use serde::Serialize;
+
+use crate::master::{FmuCache, System, Target};
+use crate::pso::{self, Bound, IterationRecord, PsoOptions};
+use crate::scenario::{Scenario, Value};
+
+/// What a tuning run minimises: one metric of one co-simulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Fitness {
+    /// Yaw-rate RMSE, eq. (49) — the paper's fitness.
+    YawRateRmse,
+    /// Heading RMSE.
+    HeadingRmse,
+    /// Integral of |e| over the run.
+    Iae,
+    /// Yaw-rate RMSE plus `rudder_weight` × total variation of δ_c per second:
+    /// penalises a busy rudder (wear, power).
+    RudderWeighted,
+}
+
+impl Fitness {
+    /// The value of this fitness for one run of `duration` seconds.
+    pub fn of(self, m: &Metrics, duration: f64, rudder_weight: f64) -> f64 {
+        match self {
+            Fitness::YawRateRmse => m.yaw_rate_rmse,
+            Fitness::HeadingRmse => m.heading_rmse,
+            Fitness::Iae => m.heading_iae,
+            Fitness::RudderWeighted => m.yaw_rate_rmse + rudder_weight * m.rudder_command_total_variation / duration,
+        }
+    }
+}
+
+/// One decision variable: an `instance.variable` with bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// `instance.variable`.
+    pub name: String,
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+}
+
+impl Param {
+    /// Parses `instance.variable=lo:hi`.
+    pub fn parse(text: &str) -> Result<Param> {
+        let (name, range) = text
+            .split_once('=')
+            .ok_or_else(|| anyhow!("parameter '{text}' is not of the form instance.variable=lo:hi"))?;
+        let (lo, hi) =
+            range.split_once(':').ok_or_else(|| anyhow!("bounds '{range}' of '{name}' are not of the form lo:hi"))?;
+        let num = |s: &str| s.trim().parse::<f64>().map_err(|_| anyhow!("bound '{s}' of '{name}' is not a number"));
+        let (lo, hi) = (num(lo)?, num(hi)?);
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            bail!("bounds of '{name}' must be finite with lo < hi, got {lo}:{hi}");
+        }
+        Ok(Param { name: name.trim().to_string(), lo, hi })
+    }
+
+    /// The paper's decision variables (SPEC §5): σ ∈ [0.01, 2], ε1, ε2 ∈ [0.1, 1].
+    pub fn paper(controller: &str) -> Vec<Param> {
+        vec![
+            Param { name: format!("{controller}.sigma"), lo: 0.01, hi: 2.0 },
+            Param { name: format!("{controller}.eps1"), lo: 0.1, hi: 1.0 },
+            Param { name: format!("{controller}.eps2"), lo: 0.1, hi: 1.0 },
+        ]
+    }
+}
+
+/// Settings of a tuning run besides the PSO options.
+#[derive(Clone, Debug)]
+pub struct TuneSettings {
+    /// The decision variables.
+    pub params: Vec<Param>,
+    /// What is minimised.
+    pub fitness: Fitness,
+    /// Weight of the rudder term of [`Fitness::RudderWeighted`].
+    pub rudder_weight: f64,
+}
+
+/// One record of the history, with names.
+#[derive(Clone, Debug, Serialize)]
+pub struct HistoryEntry {
+    /// 0 = the initial swarm.
+    pub iteration: usize,
+    /// Best fitness so far.
+    pub best_fitness: f64,
+    /// Mean fitness of the swarm in this iteration.
+    pub mean_fitness: f64,
+    /// Best parameters so far.
+    pub best_parameters: BTreeMap<String, f64>,
+}
+
+/// The result of `helmsman tune`, as written to JSON. Deterministic for a seed:
+/// no timings in here.
+#[derive(Clone, Debug, Serialize)]
+pub struct TuneReport {
+    /// Best parameters found, by `instance.variable`.
+    pub best_parameters: BTreeMap<String, f64>,
+    /// Their fitness.
+    pub best_fitness: f64,
+    /// The fitness of the scenario's own values (particle 0's start).
+    pub initial_fitness: f64,
+    /// Which fitness.
+    pub fitness: Fitness,
+    /// PSO seed.
+    pub seed: u64,
+    /// Swarm size.
+    pub particles: usize,
+    /// Update rounds after the initial swarm.
+    pub iterations: usize,
+    /// Co-simulations run: particles · (iterations + 1).
+    pub evaluations: usize,
+    /// Per-iteration history.
+    pub history: Vec<HistoryEntry>,
+}
+
+/// The start value a scenario gives a parameter: its `[parameters]` entry, else
+/// the FMU's start value.
+fn start_value(scenario: &Scenario, cache: &mut FmuCache, name: &str) -> Result<f64> {
+    if let Some(v) = scenario.parameters.get(name) {
+        return Ok(v.as_f64());
+    }
+    let (i, var) = scenario.split(name)?;
+    let fmu = cache.get(&scenario.fmus[i].fmu, scenario.base_dir.as_deref())?;
+    let v = fmu.model_description().variable(var).map_err(|e| anyhow!("'{name}': {e}"))?;
+    match &v.kind {
+        VarKind::Real { start: Some(s), .. } => Ok(*s),
+        VarKind::Integer { start: Some(s), .. } => Ok(*s as f64),
+        _ => bail!("'{name}' has no Real or Integer start value to tune from"),
+    }
+}
+
+/// Tunes `settings.params` of `scenario` with PSO; `progress` sees every
+/// iteration record (on the calling thread).
+pub fn tune(
+    scenario: &Scenario,
+    cache: &FmuCache,
+    settings: &TuneSettings,
+    opts: &PsoOptions,
+    progress: impl FnMut(&IterationRecord),
+) -> Result<TuneReport> {
+    if settings.params.is_empty() {
+        bail!("nothing to tune: give at least one --param instance.variable=lo:hi");
+    }
+    let mut cache = cache.clone();
+    let first = System::new(scenario, &mut cache, &[])?;
+    let targets: Vec<Target> = settings.params.iter().map(|p| first.resolve(&p.name)).collect::<Result<_>>()?;
+    let start: Vec<f64> =
+        settings.params.iter().map(|p| start_value(scenario, &mut cache, &p.name)).collect::<Result<_>>()?;
+    let duration = scenario.simulation.stop - scenario.simulation.start;
+    let pool = Mutex::new(vec![first]);
+    let make = || -> Result<System> {
+        let mut c = cache.clone();
+        System::new(scenario, &mut c, &[])
+    };
+    let evaluate = |x: &[f64]| -> Result<f64, String> {
+        let taken = pool.lock().map_err(|_| "worker pool poisoned".to_string())?.pop();
+        let mut sys = match taken {
+            Some(s) => s,
+            None => make().map_err(|e| format!("{e:#}"))?,
+        };
+        let overrides: Vec<(Target, Value)> = targets.iter().zip(x).map(|(t, v)| (*t, Value::Real(*v))).collect();
+        // A parameter the FMU refuses, or a run that diverges into a refused
+        // state, is a bad candidate, not a failed tuning run.
+        let f = match sys.run(&overrides, |_, _| {}) {
+            Ok(m) => settings.fitness.of(&m, duration, settings.rudder_weight),
+            Err(_) => f64::INFINITY,
+        };
+        if let Ok(mut p) = pool.lock() {
+            p.push(sys);
+        }
+        Ok(f)
+    };
+    let initial_fitness = evaluate(&start).map_err(|e| anyhow!(e))?;
+    let bounds: Vec<Bound> = settings.params.iter().map(|p| Bound::new(p.name.clone(), p.lo, p.hi)).collect();
+    let opts = PsoOptions { initial: Some(start), ..opts.clone() };
+    let result = pso::minimize(&bounds, &opts, evaluate, progress).map_err(|e| anyhow!("{e}"))?;
+    let named = |x: &[f64]| settings.params.iter().zip(x).map(|(p, v)| (p.name.clone(), *v)).collect();
+    Ok(TuneReport {
+        best_parameters: named(&result.best_position),
+        best_fitness: result.best_fitness,
+        initial_fitness,
+        fitness: settings.fitness,
+        seed: opts.seed,
+        particles: opts.particles,
+        iterations: opts.iterations,
+        evaluations: result.evaluations,
+        history: result
+            .history
+            .iter()
+            .map(|h| HistoryEntry {
+                iteration: h.iteration,
+                best_fitness: h.best_fitness,
+                mean_fitness: h.mean_fitness,
+                best_parameters: named(&h.best_position),
+            })
+            .collect(),
+    })
+}

@@ -1,0 +1,139 @@
+//! `fmi2::import` against the project's FMUs and against broken ones made here:
+//! each problem is an error naming the file and the problem, never a panic.
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+use fmi2::import::Fmu;
+
+fn dir() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("helmsman-importer-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The entries of NomotoShip.fmu.
+fn entries() -> Vec<(String, Vec<u8>)> {
+    let f = std::fs::File::open(helmsman::fmus::path("NomotoShip").unwrap()).unwrap();
+    let mut z = zip::ZipArchive::new(f).unwrap();
+    (0..z.len())
+        .map(|i| {
+            let mut e = z.by_index(i).unwrap();
+            let mut data = Vec::new();
+            e.read_to_end(&mut data).unwrap();
+            (e.name().to_string(), data)
+        })
+        .collect()
+}
+
+fn write_fmu(path: &Path, files: &[(String, Vec<u8>)]) {
+    let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
+    for (name, data) in files {
+        z.start_file(name.as_str(), zip::write::SimpleFileOptions::default()).unwrap();
+        z.write_all(data).unwrap();
+    }
+    z.finish().unwrap();
+}
+
+/// NomotoShip.fmu with `edit` applied to its entries, opened.
+fn open_modified(name: &str, edit: impl FnOnce(&mut Vec<(String, Vec<u8>)>)) -> String {
+    let mut files = entries();
+    edit(&mut files);
+    let path = dir().join(name);
+    write_fmu(&path, &files);
+    match Fmu::open(&path) {
+        Ok(f) => match f.instantiate("x", false) {
+            Ok(_) => panic!("{name}: a broken FMU loaded and instantiated"),
+            Err(e) => e.to_string(),
+        },
+        Err(e) => e.to_string(),
+    }
+}
+
+fn replace_xml(files: &mut [(String, Vec<u8>)], f: impl Fn(String) -> String) {
+    let md = files.iter_mut().find(|(n, _)| n == "modelDescription.xml").unwrap();
+    md.1 = f(String::from_utf8(md.1.clone()).unwrap()).into_bytes();
+}
+
+#[test]
+fn the_projects_fmus_load_and_share_one_library() {
+    for (id, path) in helmsman::fmus::ALL {
+        let fmu = Fmu::open(path).unwrap();
+        assert_eq!(fmu.model_description().co_simulation.as_ref().unwrap().model_identifier, id);
+        let a = fmu.instantiate("a", false).unwrap();
+        let b = fmu.instantiate("b", false).unwrap();
+        assert_eq!(fmu.live_instances(), 2);
+        drop((a, b));
+        assert_eq!(fmu.live_instances(), 0);
+        let err = fmu.model_description().variable("no_such_variable").unwrap_err().to_string();
+        assert!(err.contains("unknown variable 'no_such_variable'") && err.contains(id), "{err}");
+    }
+}
+
+#[test]
+fn broken_archives_are_refused_with_the_file_named() {
+    let d = dir();
+    let not_zip = d.join("not-a-zip.fmu");
+    std::fs::write(&not_zip, b"this is not a zip archive").unwrap();
+    let e = Fmu::open(&not_zip).err().unwrap().to_string();
+    assert!(e.contains("not-a-zip.fmu"), "{e}");
+
+    let bytes = std::fs::read(helmsman::fmus::path("NomotoShip").unwrap()).unwrap();
+    let truncated = d.join("truncated.fmu");
+    std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+    let e = Fmu::open(&truncated).err().unwrap().to_string();
+    assert!(e.contains("truncated.fmu"), "{e}");
+
+    let e = Fmu::open(d.join("missing.fmu")).err().unwrap().to_string();
+    assert!(e.contains("missing.fmu"), "{e}");
+}
+
+#[test]
+fn broken_model_descriptions_are_refused_with_the_problem_named() {
+    let e = open_modified("no-md.fmu", |f| f.retain(|(n, _)| n != "modelDescription.xml"));
+    assert!(e.contains("modelDescription.xml"), "{e}");
+    let e =
+        open_modified("not-xml.fmu", |f| replace_xml(f, |x| x.replacen("</ModelVariables>", "</ModelVariablez>", 1)));
+    assert!(e.contains("no-md.fmu") || e.contains("not-xml.fmu"), "{e}");
+    let line: usize = e
+        .split("modelDescription.xml:")
+        .nth(1)
+        .and_then(|r| r.split(':').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(0);
+    assert!(line > 100, "the line of the bad end tag should be named: {e}");
+    let e = open_modified("no-guid.fmu", |f| replace_xml(f, |x| x.replacen(" guid=\"", " guix=\"", 1)));
+    assert!(e.contains("guid"), "{e}");
+    let e = open_modified("no-vr.fmu", |f| replace_xml(f, |x| x.replacen("valueReference=\"3\"", "", 1)));
+    assert!(e.contains("valueReference"), "{e}");
+    let e =
+        open_modified("fmi1.fmu", |f| replace_xml(f, |x| x.replacen("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"", 1)));
+    assert!(e.contains("1.0"), "{e}");
+    let e = open_modified("other-guid.fmu", |f| {
+        replace_xml(f, |x| {
+            let start = x.find(" guid=\"{").unwrap() + 8;
+            format!("{}00000000{}", &x[..start], &x[start + 8..])
+        })
+    });
+    assert!(e.contains("does not match"), "{e}");
+}
+
+#[test]
+fn a_missing_binary_or_symbol_is_refused() {
+    let e = open_modified("no-binary.fmu", |f| f.retain(|(n, _)| !n.starts_with("binaries/")));
+    assert!(e.contains("NomotoShip.so"), "{e}");
+    // A real shared library that is not an FMU: the first missing function is named.
+    let libm = ["/lib/x86_64-linux-gnu/libm.so.6", "/usr/lib/x86_64-linux-gnu/libm.so.6"]
+        .iter()
+        .find(|p| Path::new(p).exists())
+        .expect("libm is on every Debian machine");
+    let data = std::fs::read(libm).unwrap();
+    let e = open_modified("wrong-library.fmu", |f| {
+        for (n, d) in f.iter_mut() {
+            if n.starts_with("binaries/") {
+                *d = data.clone();
+            }
+        }
+    });
+    assert!(e.contains("fmi2"), "the missing symbol should be named: {e}");
+}
