@@ -12,11 +12,15 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+#[path = "build/ssp.rs"]
+mod ssp;
+
 /// (cargo package, modelIdentifier) of every FMU.
 const FMUS: &[(&str, &str)] = &[
     ("nomoto-ship", "NomotoShip"),
     ("course-controller", "CourseController"),
     ("heading-reference", "HeadingReference"),
+    ("mariner-ship", "MarinerShip"),
 ];
 
 fn main() {
@@ -104,7 +108,16 @@ fn run() -> Result<(), String> {
         ];
         let archive = zip_files(&files)?;
         write_if_changed(&fmu_dir.join(format!("{id}.fmu")), &archive)?;
+        // OSP-IS: libcosim looks for <modelName>_OspModelDescription.xml beside the .fmu.
+        let osp = format!("{id}_OspModelDescription.xml");
+        let src = manifest_dir.join("examples/osp").join(&osp);
+        if src.is_file() {
+            println!("cargo:rerun-if-changed=examples/osp/{osp}");
+            let xml = fs::read(&src).map_err(|e| format!("cannot read {}: {e}", src.display()))?;
+            write_if_changed(&fmu_dir.join(&osp), &xml)?;
+        }
     }
+    ssp::write_course_keeping(&fmu_dir)?;
     Ok(())
 }
 

@@ -8,7 +8,12 @@ cd "$(dirname "$0")/.."
 need=()
 command -v nm >/dev/null 2>&1 || need+=(binutils)
 command -v cc >/dev/null 2>&1 || need+=(gcc)
+command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
 python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || need+=(python3-venv)
+# libcosimpy's bundled libcosimc.so links libatomic.so.1 (gcc usually brings it).
+dpkg -s libatomic1 >/dev/null 2>&1 || need+=(libatomic1)
+# bindgen of fmi-sys (rust-fmi's `fmi` crate, crates/crosscheck-rust-fmi) needs libclang.
+dpkg -s libclang-dev >/dev/null 2>&1 || need+=(libclang-dev)
 if [ ${#need[@]} -gt 0 ]; then
   echo "installing Debian packages: ${need[*]}"
   export DEBIAN_FRONTEND=noninteractive

@@ -6,4 +6,10 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 cargo build --release --locked --all-targets
 cargo test --release --locked
+# A CI-sized leak check (300 lifecycles of every FMU under valgrind, ~10 s).
+scripts/leakcheck.sh 300
+# rust-fmi's `fmi` crate as an independent importer (needs libclang-dev, see setup.sh).
+cargo test --release --locked -p crosscheck-rust-fmi
+# FMI Cross-Check artefacts in target/cross-check/, checked by tests/crosstool/test_cross_check.py.
+cargo run --release --locked --example cross_check
 .venv/bin/python -m pytest -q tests/crosstool

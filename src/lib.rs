@@ -5,6 +5,8 @@
 //! ([`master`]), scenario files ([`scenario`]), PSO tuning ([`pso`]) and plots
 //! ([`plot`]); the `helmsman` binary is its command line.
 
+pub mod bench;
+pub mod identify;
 pub mod master;
 pub mod plot;
 pub mod pso;
@@ -16,10 +18,11 @@ pub mod fmus {
     use std::path::PathBuf;
 
     /// Paths by model identifier, as packaged by build.rs.
-    pub const ALL: [(&str, &str); 3] = [
+    pub const ALL: [(&str, &str); 4] = [
         ("NomotoShip", env!("HELMSMAN_FMU_NOMOTOSHIP")),
         ("CourseController", env!("HELMSMAN_FMU_COURSECONTROLLER")),
         ("HeadingReference", env!("HELMSMAN_FMU_HEADINGREFERENCE")),
+        ("MarinerShip", env!("HELMSMAN_FMU_MARINERSHIP")),
     ];
 
     /// The `.fmu` of a model identifier, e.g. `NomotoShip`.

@@ -35,6 +35,30 @@ enum Command {
     Tune(TuneArgs),
     /// Run the paper scenario for all three laws; write the paper's figures and a table.
     Compare(CompareArgs),
+    /// Identify Nomoto K, T (and α) of a ship FMU from zig-zag manoeuvres.
+    Identify(helmsman::identify::IdentifyArgs),
+    /// Measure the closed loop in-process and through the FMUs, per-call costs and PSO 20×20.
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Print machine-readable JSON instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Worker threads of the tuning measurement (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    threads: Option<u32>,
+}
+
+fn bench(a: BenchArgs, fmu_dir: &Path) -> Result<()> {
+    let report = helmsman::bench::run(&FmuCache::new(fmu_dir), a.threads.map(|t| t as usize))?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print!("{}", report.table());
+    }
+    Ok(())
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -156,6 +180,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate(a, &fmu_dir),
         Command::Tune(a) => run_tune(a, &fmu_dir),
         Command::Compare(a) => compare(a, &fmu_dir),
+        Command::Identify(a) => helmsman::identify::run(a, &fmu_dir),
+        Command::Bench(a) => bench(a, &fmu_dir),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -446,12 +472,7 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
                 .iter()
                 .zip(short)
                 .map(|(t, l)| {
-                    Panel::new(
-                        l.to_string(),
-                        "time [s]",
-                        "[deg]",
-                        vec![t.series("δ_c", 3, DEG), t.series("δ", 2, DEG)],
-                    )
+                    Panel::new(l.to_string(), "time [s]", "[deg]", vec![t.series("δ_c", 3, DEG), t.series("δ", 2, DEG)])
                 })
                 .collect(),
         ),

@@ -110,8 +110,13 @@ pub struct System {
     scenario: Scenario,
     units: Vec<Unit>,
     levels: Vec<Level>,
-    /// Reads of the recorded columns (the six signals, then the extras).
+    /// Reads of the recorded columns that no connection reads already.
     record: Vec<Read>,
+    /// For each recorded column, its slot in `values` (a connection's slot when
+    /// the propagation reads that output anyway, so it is not read twice).
+    row_slots: Vec<usize>,
+    /// (unit, value reference) of each connection's source, by slot.
+    sources: Vec<(usize, u32)>,
     values: Vec<f64>,
     columns: Vec<String>,
     parameters: Vec<(Target, Value, String)>,
@@ -168,6 +173,8 @@ impl System {
             units,
             levels: Vec::new(),
             record: Vec::new(),
+            row_slots: Vec::new(),
+            sources: Vec::new(),
             values: Vec::new(),
             columns: Vec::new(),
             parameters: Vec::new(),
@@ -187,8 +194,23 @@ impl System {
             if t.kind != Base::Real {
                 bail!("recorded column '{r}' is not a Real variable");
             }
-            items.push((t.unit, t.vr, sys.values.len()));
-            sys.values.push(0.0);
+            // A propagated output holds its final value at t_k in both couplings
+            // (Gauss-Seidel reads it after everything it depends on is set;
+            // Jacobi reads all outputs before setting any input).
+            match sys.sources.iter().position(|s| *s == (t.unit, t.vr)) {
+                Some(slot) => sys.row_slots.push(slot),
+                None => {
+                    let slot = match items.iter().find(|(u, v, _)| (*u, *v) == (t.unit, t.vr)) {
+                        Some((_, _, slot)) => *slot,
+                        None => {
+                            items.push((t.unit, t.vr, sys.values.len()));
+                            sys.values.push(0.0);
+                            sys.values.len() - 1
+                        }
+                    };
+                    sys.row_slots.push(slot);
+                }
+            }
         }
         sys.record = batches(&items)
             .into_iter()
@@ -271,6 +293,7 @@ impl System {
             }
             ends.push((from, to));
         }
+        self.sources = ends.iter().map(|(f, _)| (f.unit, f.vr)).collect();
         // Which inputs each connection's source output depends on.
         let depends = |sys: &System, from: Target, input: Target| -> bool {
             if from.unit != input.unit {
@@ -389,10 +412,16 @@ impl System {
         for u in &mut self.units {
             u.instance.exit_initialization_mode().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
         }
+        if sim.coupling == Coupling::Jacobi {
+            // Settle the connections at t0 as libcosim does (one sweep per FMU),
+            // so the first step already sees δ_c(t0) of the initial state.
+            for _ in 0..self.units.len() {
+                self.propagate()?;
+            }
+        }
 
         let mut metrics = MetricsAccumulator::new(sim.step);
         let mut row = vec![0.0; self.columns.len()];
-        let recorded_base = self.scenario.connections.len();
         for k in 0..=n {
             let t = sim.start + k as f64 * sim.step;
             // Jacobi records what was passed on (outputs before this point's
@@ -404,7 +433,9 @@ impl System {
                 self.propagate()?;
                 Self::read(&mut self.units, &mut self.values, &mut self.record)?;
             }
-            row.copy_from_slice(&self.values[recorded_base..]);
+            for (r, slot) in row.iter_mut().zip(&self.row_slots) {
+                *r = self.values[*slot];
+            }
             metrics.push(&Sample {
                 time: t,
                 heading: row[0],

@@ -39,8 +39,9 @@ pub enum Coupling {
     /// (SPEC §8).
     #[default]
     GaussSeidel,
-    /// All outputs are read first, then all inputs set (fmpy's and libcosim's
-    /// way): one step of lag through direct feedthrough.
+    /// All outputs are read first, then all inputs set (libcosim's way): one
+    /// step of lag through direct feedthrough. At t0 the connections are first
+    /// settled to a fixed point (one sweep per FMU), as libcosim does.
     Jacobi,
 }
 

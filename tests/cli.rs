@@ -130,3 +130,32 @@ fn errors_name_the_problem_and_exit_non_zero() {
         assert!(!out.contains("panicked"), "{args:?} panicked: {out}");
     }
 }
+
+#[test]
+fn scenarios_naming_unknown_variables_in_connections_or_signals_are_errors() {
+    let paper = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/paper.toml")).unwrap();
+    let cases = [
+        ("conn-from.toml", paper.replacen("from = \"ship.heading\"", "from = \"ship.headin\"", 1), "headin"),
+        (
+            "conn-to.toml",
+            paper.replacen("to = \"ship.rudder_command\"", "to = \"ship.rudder_comand\"", 1),
+            "rudder_comand",
+        ),
+        ("conn-instance.toml", paper.replacen("from = \"ship.yaw_rate\"", "from = \"boat.yaw_rate\"", 1), "boat"),
+        (
+            "signal.toml",
+            paper.replacen("heading = \"ship.heading\"", "heading = \"ship.heading_deg\"", 1),
+            "heading_deg",
+        ),
+    ];
+    for (name, toml, needle) in cases {
+        assert_ne!(toml, paper, "{name}: the edit did not apply");
+        let path = tmp(name);
+        std::fs::write(&path, toml).unwrap();
+        let o = helmsman(&["simulate", "--scenario", path.to_str().unwrap()]);
+        let out = text(&o);
+        assert!(!o.status.success(), "{name} succeeded: {out}");
+        assert!(out.contains(needle) && out.contains(name), "{name}: expected {needle:?} and the file in: {out}");
+        assert!(!out.contains("panicked"), "{name} panicked: {out}");
+    }
+}

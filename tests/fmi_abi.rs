@@ -7,7 +7,7 @@ use fmi2::import::probe::{self, ArrayCall};
 use fmi2::import::{CallError, Fmu, Instance};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
-const MODELS: [&str; 3] = ["NomotoShip", "CourseController", "HeadingReference"];
+const MODELS: [&str; 4] = ["NomotoShip", "CourseController", "HeadingReference", "MarinerShip"];
 
 fn open(id: &str) -> Fmu {
     Fmu::open(helmsman::fmus::path(id).unwrap()).unwrap_or_else(|e| panic!("{id}: {e}"))
@@ -384,4 +384,15 @@ fn model_specific_domains_are_refused_with_the_variable_named() {
     let reference = open("HeadingReference");
     let mut i = reference.instantiate("r", false).unwrap();
     assert_refused(i.set_integer_by_name("mode", 3), "mode");
+    let mariner = open("MarinerShip");
+    let mut i = mariner.instantiate("m", false).unwrap();
+    assert_refused(i.set_real_by_name("U0", 0.0), "'U0'");
+    let mut i = mariner.instantiate("m", false).unwrap();
+    assert_refused(i.set_real_by_name("rudder_limit", 2.0), "range");
+    // A start rudder beyond the steering gear's limit is refused at initialization.
+    let mut i = mariner.instantiate("m", false).unwrap();
+    i.setup_experiment(None, 0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.set_real_by_name("rudder_angle_start", 45.0 * DEG).unwrap();
+    assert_refused(i.exit_initialization_mode(), "rudder_limit");
 }

@@ -137,3 +137,68 @@ fn a_missing_binary_or_symbol_is_refused() {
     });
     assert!(e.contains("fmi2"), "the missing symbol should be named: {e}");
 }
+
+#[test]
+fn model_descriptions_that_are_not_xml_or_lack_required_attributes_are_refused() {
+    type Edit = Box<dyn Fn(String) -> String>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
+        ("md-empty.fmu", Box::new(|_| String::new()), "modelDescription.xml"),
+        ("md-text.fmu", Box::new(|_| "this is not XML at all\n".into()), "modelDescription.xml"),
+        ("md-binary.fmu", Box::new(|_| "\u{1}\u{2}PK\u{3}\u{4}<<<>>>".into()), "modelDescription.xml"),
+        ("md-cut.fmu", Box::new(|x| x[..x.len() / 2].to_string()), "modelDescription.xml"),
+        (
+            "md-other-root.fmu",
+            Box::new(|_| "<?xml version=\"1.0\"?><html><body/></html>".into()),
+            "fmiModelDescription",
+        ),
+        ("md-no-fmiversion.fmu", Box::new(|x| x.replacen("fmiVersion=\"2.0\"", "", 1)), "fmiVersion"),
+        ("md-no-model-name.fmu", Box::new(|x| x.replacen(" modelName=\"", " modelNam=\"", 1)), "modelName"),
+        (
+            "md-no-model-identifier.fmu",
+            Box::new(|x| x.replacen(" modelIdentifier=\"", " modelIdentifiex=\"", 1)),
+            "modelIdentifier",
+        ),
+        (
+            "md-no-variable-name.fmu",
+            Box::new(|x| x.replacen("<ScalarVariable name=\"", "<ScalarVariable nam=\"", 1)),
+            "name",
+        ),
+        (
+            "md-bad-causality.fmu",
+            Box::new(|x| x.replacen("causality=\"input\"", "causality=\"sideways\"", 1)),
+            "sideways",
+        ),
+        ("md-bad-number.fmu", Box::new(|x| x.replacen("valueReference=\"1\"", "valueReference=\"one\"", 1)), "one"),
+        (
+            "md-no-cosimulation.fmu",
+            Box::new(|x| {
+                let a = x.find("<CoSimulation").unwrap();
+                let b = a + x[a..].find("/>").unwrap() + 2;
+                format!("{}{}", &x[..a], &x[b..])
+            }),
+            "Co-Simulation",
+        ),
+    ];
+    for (file, edit, needle) in cases {
+        let e = open_modified(file, |f| replace_xml(f, &edit));
+        assert!(e.contains(file), "{file}: the error should name the file: {e}");
+        assert!(e.contains(needle), "{file}: the error should name the problem ({needle:?}): {e}");
+        assert!(!e.contains("panicked"), "{file}: {e}");
+        println!("{file}: {e}");
+    }
+}
+
+#[test]
+fn a_binary_lacking_one_function_names_it() {
+    // The FMU's own library, with one exported name garbled in its dynamic
+    // symbol table (same length, so the file stays a valid ELF library).
+    let e = open_modified("one-symbol-missing.fmu", |f| {
+        for (n, d) in f.iter_mut() {
+            if n.starts_with("binaries/") {
+                let at = d.windows(11).position(|w| w == b"fmi2DoStep\0").expect("fmi2DoStep in the library");
+                d[at..at + 10].copy_from_slice(b"fmi2DoStup");
+            }
+        }
+    });
+    assert!(e.contains("fmi2DoStep") && e.contains("one-symbol-missing.fmu"), "{e}");
+}

@@ -149,8 +149,8 @@ pub fn model_description(info: &ModelInfo) -> Result<String, String> {
             if u.rad != 0 {
                 base.push(("rad", u.rad.to_string()));
             }
-            if u.name == "m" {
-                base.push(("m", "1".into()));
+            if u.m() != 0 {
+                base.push(("m", u.m().to_string()));
             }
             empty(&mut w, "BaseUnit", &base)?;
             if let Some((name, factor)) = u.display {

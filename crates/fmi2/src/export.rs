@@ -103,6 +103,7 @@ pub struct Instance<M: Model> {
     /// FMU states this instance handed out and has not freed: a pointer that is
     /// not in here is refused without being dereferenced.
     states: Vec<*mut Snapshot<M>>,
+    index: VarIndex,
 }
 
 /// What an FMU state holds: everything that decides the future of the instance.
@@ -159,12 +160,20 @@ fn phase_name(p: Phase) -> &'static str {
 }
 
 impl<M: Model> Instance<M> {
+    /// Logs `message()` if the category is on; the check is inlined so a
+    /// disabled category costs a load and a branch on the hot path.
+    #[inline(always)]
     fn log(&self, status: fmi2Status, category: Category, message: impl FnOnce() -> String) {
-        let Some(logger) = self.logger else { return };
-        if !self.enabled[category as usize] {
-            return;
+        if self.logger.is_some() && self.enabled[category as usize] {
+            self.emit(status, category, message());
         }
-        let text = message().replace('\0', " ");
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn emit(&self, status: fmi2Status, category: Category, text: String) {
+        let Some(logger) = self.logger else { return };
+        let text = text.replace('\0', " ");
         let Ok(text) = CString::new(text) else { return };
         let cat = LOG_CATEGORIES[category as usize].0;
         let Ok(cat) = CString::new(cat) else { return };
@@ -425,8 +434,77 @@ impl Scalar for CBool {
     }
 }
 
-fn lookup<M: Model>(base: BaseType, vr: u32) -> Result<&'static Variable, String> {
-    M::INFO.variable(base, vr).ok_or_else(|| match M::INFO.any_variable(vr) {
+/// The variables of a model by base type and value reference, so that the hot
+/// path finds a variable without scanning the table.
+struct VarIndex {
+    /// Per base type (Real, Integer, Boolean): table position + 1 by value
+    /// reference (0 = none).
+    by_vr: [Vec<u16>; 3],
+    /// Per table position: the phases (bits) in which the variable may be set.
+    settable_in: Vec<u8>,
+}
+
+/// Value references above this are looked up by scanning (none of ours are).
+const INDEXED_VRS: u32 = 4096;
+
+impl VarIndex {
+    fn new(vars: &[Variable]) -> Self {
+        let mut by_vr: [Vec<u16>; 3] = Default::default();
+        for (i, v) in vars.iter().enumerate() {
+            let slot = &mut by_vr[v.base_type() as usize];
+            let vr = v.value_reference as usize;
+            if v.value_reference < INDEXED_VRS && i < u16::MAX as usize {
+                if slot.len() <= vr {
+                    slot.resize(vr + 1, 0);
+                }
+                slot[vr] = i as u16 + 1;
+            }
+        }
+        let phases = [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete];
+        let settable_in = vars
+            .iter()
+            .map(|v| phases.iter().filter(|p| settable(v, **p).is_ok()).fold(0, |m, p| m | p.bit()))
+            .collect();
+        VarIndex { by_vr, settable_in }
+    }
+
+    /// Whether the variable with this value reference may be set in `phase`.
+    #[inline]
+    fn may_set(&self, base: BaseType, vr: u32, var: &'static Variable, phase: Phase) -> Result<(), String> {
+        let pos = self.by_vr.get(base as usize).and_then(|t| t.get(vr as usize)).copied().unwrap_or(0);
+        match self.settable_in.get((pos as usize).wrapping_sub(1)) {
+            Some(mask) if mask & phase.bit() != 0 => Ok(()),
+            _ => settable(var, phase),
+        }
+    }
+
+    #[inline]
+    fn get<M: Model>(&self, base: BaseType, vr: u32) -> Option<&'static Variable> {
+        if base == BaseType::String {
+            return None;
+        }
+        if vr >= INDEXED_VRS {
+            return M::INFO.variable(base, vr);
+        }
+        match self.by_vr[base as usize].get(vr as usize) {
+            Some(&i) if i > 0 => Some(&M::INFO.variables[i as usize - 1]),
+            _ => None,
+        }
+    }
+}
+
+#[inline(always)]
+fn lookup<M: Model>(index: &VarIndex, base: BaseType, vr: u32) -> Result<&'static Variable, String> {
+    match index.get::<M>(base, vr) {
+        Some(v) => Ok(v),
+        None => Err(lookup_error::<M>(base, vr)),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn lookup_error<M: Model>(base: BaseType, vr: u32) -> String {
+    match M::INFO.any_variable(vr) {
         Some(other) => format!(
             "value reference {vr} is '{}' of type {}, not a {} variable",
             other.name,
@@ -434,7 +512,7 @@ fn lookup<M: Model>(base: BaseType, vr: u32) -> Result<&'static Variable, String
             base.name()
         ),
         None => format!("unknown {} value reference {vr}", base.name()),
-    })
+    }
 }
 
 /// Whether `var` may be set in `phase` (FMI 2.0 §4.2.4 and the variable's
@@ -472,11 +550,8 @@ unsafe fn get_values<M: Model, S: Scalar>(
         let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
         // SAFETY: as above, for the output array.
         let out = unsafe { slice_mut(value, nvr, "the value array")? };
-        for &r in vrs {
-            lookup::<M>(S::BASE, r)?;
-        }
         for (r, o) in vrs.iter().zip(out.iter_mut()) {
-            let var = lookup::<M>(S::BASE, *r)?;
+            let var = lookup::<M>(&this.index, S::BASE, *r)?;
             *o = if var.causality == Causality::Independent {
                 S::from_value(S::independent(this.time))
             } else {
@@ -507,8 +582,8 @@ unsafe fn set_values<M: Model, S: Scalar>(
         });
         // Check everything before changing anything, so a refused call changes nothing.
         for (r, v) in vrs.iter().zip(vals) {
-            let var = lookup::<M>(S::BASE, *r)?;
-            settable(var, this.phase)?;
+            let var = lookup::<M>(&this.index, S::BASE, *r)?;
+            this.index.may_set(S::BASE, *r, var, this.phase)?;
             S::check(&this.model, var, v.to_value())?;
         }
         for (r, v) in vrs.iter().zip(vals) {
@@ -617,6 +692,7 @@ pub unsafe fn instantiate<M: Model>(
             env: cb.componentEnvironment,
             enabled,
             states: Vec::new(),
+            index: VarIndex::new(M::INFO.variables),
         };
         let refuse = |inst: &Instance<M>, msg: String| {
             inst.log(fmi2Status::fmi2Error, Category::Error, || format!("fmi2Instantiate: {msg}"));
@@ -873,13 +949,13 @@ pub unsafe fn get_string<M: Model>(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    let body = |_: &mut Instance<M>| {
+    let body = |this: &mut Instance<M>| {
         // SAFETY: arrays of nvr elements by contract.
         let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
         // SAFETY: as above.
         unsafe { slice_mut(value, nvr, "the value array")? };
         match vrs.first() {
-            Some(r) => Err(lookup::<M>(BaseType::String, *r).err().unwrap_or_default()),
+            Some(r) => Err(lookup::<M>(&this.index, BaseType::String, *r).err().unwrap_or_default()),
             None => Ok(fmi2Status::fmi2OK),
         }
     };
@@ -939,13 +1015,13 @@ pub unsafe fn set_string<M: Model>(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    let body = |_: &mut Instance<M>| {
+    let body = |this: &mut Instance<M>| {
         // SAFETY: arrays of nvr elements by contract.
         let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
         // SAFETY: as above.
         unsafe { slice(value, nvr, "the value array")? };
         match vrs.first() {
-            Some(r) => Err(lookup::<M>(BaseType::String, *r).err().unwrap_or_default()),
+            Some(r) => Err(lookup::<M>(&this.index, BaseType::String, *r).err().unwrap_or_default()),
             None => Ok(fmi2Status::fmi2OK),
         }
     };
@@ -1024,16 +1100,22 @@ const FORMAT_VERSION: u16 = 1;
 
 fn serialize_state<M: Model>(guid: &str, snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
     let payload = postcard::to_stdvec(snap).map_err(|e| format!("cannot serialize the state: {e}"))?;
+    Ok(frame(guid, &payload))
+}
+
+/// The serialized format: magic, format version, GUID length and GUID, payload
+/// length and payload (postcard), CRC-32 of all that precedes it.
+fn frame(guid: &str, payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(payload.len() + guid.len() + 24);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(&(guid.len() as u16).to_le_bytes());
     out.extend_from_slice(guid.as_bytes());
     out.extend_from_slice(&(payload.len() as u32).to_le_bytes());
-    out.extend_from_slice(&payload);
+    out.extend_from_slice(payload);
     let crc = crc32fast::hash(&out);
     out.extend_from_slice(&crc.to_le_bytes());
-    Ok(out)
+    out
 }
 
 fn deserialize_state<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, String> {
@@ -1061,16 +1143,51 @@ fn deserialize_state<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, 
     if their_guid != guid {
         return Err(format!("the serialized state belongs to FMU {their_guid}, not to this one ({guid})"));
     }
-    let snap: Snapshot<M> = postcard::from_bytes(&bytes[16 + glen..body_end])
+    let (snap, rest): (Snapshot<M>, _) = postcard::take_from_bytes(&bytes[16 + glen..body_end])
         .map_err(|e| format!("the serialized state cannot be decoded: {e}"))?;
+    if !rest.is_empty() {
+        return Err(format!("the serialized state cannot be decoded: {} bytes follow its end", rest.len()));
+    }
     if !(snap.time.is_finite() && snap.start_time.is_finite() && snap.stop_time.is_none_or(f64::is_finite)) {
         return Err("the serialized state holds a non-finite time".into());
     }
     if snap.phase == Phase::Fatal {
         return Err("the serialized state is of a fatally failed instance".into());
     }
-    snap.model.validate_state().map_err(|e| format!("the serialized state is invalid: {e}"))?;
+    // Every state an instance can reach holds parameters and inputs that passed
+    // the checks of fmi2Set*, so a blob is held to those; only after
+    // initialization (fmi2ExitInitializationMode checks the parameters
+    // together) must the whole model be valid. An error state may come from
+    // either side of initialization.
+    let invalid = |e: String| format!("the serialized state is invalid: {e}");
+    settable_values(&snap.model).map_err(invalid)?;
+    if matches!(snap.phase, Phase::StepComplete | Phase::Terminated) {
+        snap.model.validate_state().map_err(invalid)?;
+    }
     Ok(snap)
+}
+
+/// Checks every parameter and input of `model` as fmi2Set* would check it.
+fn settable_values<M: Model>(model: &M) -> Result<(), String> {
+    let mut m = model.clone();
+    for var in M::INFO.variables {
+        if !matches!(var.causality, Causality::Parameter | Causality::Input) {
+            continue;
+        }
+        let vr = var.value_reference;
+        match var.base_type() {
+            BaseType::Real => {
+                let v = m.get_real(vr);
+                fmi2Real::check(&m, var, v)?
+            }
+            BaseType::Integer => {
+                let v = m.get_integer(vr);
+                fmi2Integer::check(&m, var, v)?
+            }
+            BaseType::Boolean | BaseType::String => {}
+        }
+    }
+    Ok(())
 }
 
 /// `fmi2SerializedFMUstateSize`.
@@ -1288,6 +1405,62 @@ pub mod status {
     pub fn string(_: c_int, _: f64) -> Option<fmi2String> {
         None
     }
+}
+
+/// What the fuzzing harness ([`crate::fuzzing`]) compares around a call.
+#[cfg(feature = "fuzzing")]
+pub(crate) struct Peek {
+    /// The lifecycle state.
+    pub(crate) phase: Phase,
+    /// The instance time.
+    pub(crate) time: f64,
+    /// Whether a refusal is logged (a logger is set and logStatusError is on).
+    pub(crate) logs_errors: bool,
+    /// Everything but the phase that a refused call must leave alone: the
+    /// model, times, log categories and the number of FMU states handed out.
+    pub(crate) state: Vec<u8>,
+}
+
+/// Looks inside a live instance for the fuzzing harness.
+///
+/// # Safety
+/// `c` must be a live component made by `instantiate::<M>`.
+#[cfg(feature = "fuzzing")]
+pub(crate) unsafe fn peek<M: Model>(c: fmi2Component) -> Peek {
+    // SAFETY: per the contract `c` is a live Instance<M>, only read here.
+    let this = unsafe { &*(c as *const Instance<M>) };
+    let mut snap = this.snapshot();
+    snap.phase = Phase::Instantiated;
+    let mut state = postcard::to_stdvec(&snap).unwrap_or_default();
+    state.extend(this.enabled.iter().map(|&on| on as u8));
+    state.extend_from_slice(&this.states.len().to_le_bytes());
+    Peek {
+        phase: this.phase,
+        time: this.time,
+        logs_errors: this.logger.is_some() && this.enabled[Category::Error as usize],
+        state,
+    }
+}
+
+/// Frames `payload` as a serialized state of the FMU with this GUID, with a
+/// correct header and checksum, so fuzzed payloads reach the decoder.
+#[cfg(feature = "fuzzing")]
+pub(crate) fn frame_state(guid: &str, payload: &[u8]) -> Vec<u8> {
+    frame(guid, payload)
+}
+
+/// Why `fmi2DeSerializeFMUstate` refuses `bytes` (for the harness's messages,
+/// since a fuzzed instance may have logStatusError switched off).
+#[cfg(feature = "fuzzing")]
+pub(crate) fn state_problem<M: Model>(bytes: &[u8]) -> Option<String> {
+    deserialize_state::<M>(&M::INFO.guid(), bytes).err()
+}
+
+/// The payload of a well-framed serialized state (no checks beyond the lengths).
+#[cfg(feature = "fuzzing")]
+pub(crate) fn state_payload(bytes: &[u8]) -> Option<&[u8]> {
+    let glen = u16::from_le_bytes(bytes.get(10..12)?.try_into().ok()?) as usize;
+    bytes.get(16 + glen..bytes.len().checked_sub(4)?)
 }
 
 /// Emits the 34 FMI 2.0 common and Co-Simulation functions for a [`Model`] type.

@@ -5,6 +5,8 @@
 pub mod types;
 
 pub mod export;
+#[cfg(feature = "fuzzing")]
+pub mod fuzzing;
 #[cfg(feature = "import")]
 pub mod import;
 pub mod model;

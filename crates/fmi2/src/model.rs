@@ -79,6 +79,20 @@ pub mod units {
     pub const S2_PER_RAD2: Unit = Unit { name: "s2/rad2", s: 2, rad: -2, display: None };
     /// Metre (positions of larger vessel models).
     pub const M: Unit = Unit { name: "m", s: 0, rad: 0, display: None };
+    /// Speed (surge and sway speeds of larger vessel models), shown in knots.
+    pub const M_PER_S: Unit = Unit { name: "m/s", s: -1, rad: 0, display: Some(("kn", 3600.0 / 1852.0)) };
+}
+
+impl Unit {
+    /// Exponent of metre. Derived from the name rather than stored, so that
+    /// the GUIDs (which hash the tables' `Debug` text) of the FMUs without
+    /// lengths stay what they were.
+    pub fn m(&self) -> i32 {
+        match self.name {
+            "m" | "m/s" | "m/s2" => 1,
+            _ => 0,
+        }
+    }
 }
 
 /// Type, start value and bounds of a ScalarVariable.
@@ -453,7 +467,10 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
 
     /// Checks a state restored from a serialized blob (finite values, valid
-    /// enumerations), since a blob is untrusted input.
+    /// enumerations), since a blob is untrusted input. The layer calls it for
+    /// states of an initialized instance (step complete, terminated); every
+    /// blob's parameters and inputs are also checked one by one as the setters
+    /// check them, which is all a state before initialization must satisfy.
     fn validate_state(&self) -> Result<(), String> {
         Ok(())
     }

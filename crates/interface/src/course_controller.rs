@@ -216,6 +216,9 @@ impl Model for CourseControllerFmu {
     }
 
     fn check_real(&self, vr: u32, v: f64) -> Result<(), String> {
+        if vr < RUDDER_COMMAND {
+            return Ok(()); // an input: the layer has checked it is finite
+        }
         let mut p = self.controller.params.clone();
         set_param(&mut p, vr, v);
         p.validate()

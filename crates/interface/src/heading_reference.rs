@@ -75,6 +75,15 @@ pub struct HeadingReferenceFmu {
     reference: HeadingReference,
     setpoint: f64,
     time: f64,
+    /// ψ_d, r_d, a_d at `time` (recomputed after a step or set).
+    #[serde(skip)]
+    cache: Option<(f64, f64, f64)>,
+}
+
+impl HeadingReferenceFmu {
+    fn outputs(&mut self) -> (f64, f64, f64) {
+        *self.cache.get_or_insert_with(|| self.reference.outputs(self.time))
+    }
 }
 
 fn set_param(p: &mut ReferenceParams, vr: u32, v: f64) {
@@ -103,10 +112,18 @@ impl Model for HeadingReferenceFmu {
     };
 
     fn instantiate() -> Self {
-        HeadingReferenceFmu { reference: HeadingReference::new(ReferenceParams::default()), setpoint: 0.0, time: 0.0 }
+        HeadingReferenceFmu {
+            reference: HeadingReference::new(ReferenceParams::default()),
+            setpoint: 0.0,
+            time: 0.0,
+            cache: None,
+        }
     }
 
     fn check_real(&self, vr: u32, v: f64) -> Result<(), String> {
+        if vr == HEADING_SETPOINT {
+            return Ok(()); // the input: the layer has checked it is finite
+        }
         let mut p = self.reference.params.clone();
         set_param(&mut p, vr, v);
         p.validate()
@@ -120,6 +137,7 @@ impl Model for HeadingReferenceFmu {
     }
 
     fn set_real(&mut self, vr: u32, v: f64) {
+        self.cache = None;
         if vr == HEADING_SETPOINT {
             self.setpoint = v;
             return;
@@ -132,6 +150,7 @@ impl Model for HeadingReferenceFmu {
     }
 
     fn set_integer(&mut self, vr: u32, v: i32) {
+        self.cache = None;
         if let (MODE, Some(mode)) = (vr, ReferenceMode::from_i32(v)) {
             let mut p = self.reference.params.clone();
             p.mode = mode;
@@ -140,12 +159,15 @@ impl Model for HeadingReferenceFmu {
     }
 
     fn get_real(&mut self, vr: u32) -> f64 {
+        match vr {
+            HEADING_DESIRED => return self.outputs().0,
+            YAW_RATE_DESIRED => return self.outputs().1,
+            YAW_ACCEL_DESIRED => return self.outputs().2,
+            _ => {}
+        }
         let p = &self.reference.params;
         match vr {
             HEADING_SETPOINT => self.setpoint,
-            HEADING_DESIRED => self.reference.outputs(self.time).0,
-            YAW_RATE_DESIRED => self.reference.outputs(self.time).1,
-            YAW_ACCEL_DESIRED => self.reference.outputs(self.time).2,
             AMPLITUDE => p.amplitude,
             PERIOD => p.period,
             OFFSET => p.offset,
@@ -169,6 +191,7 @@ impl Model for HeadingReferenceFmu {
         self.reference.params.validate()?;
         self.reference = HeadingReference::new(self.reference.params.clone());
         self.time = start_time;
+        self.cache = None;
         Ok(())
     }
 
@@ -179,6 +202,7 @@ impl Model for HeadingReferenceFmu {
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         self.reference.step(t, h, self.setpoint)?;
         self.time = t + h;
+        self.cache = None;
         Ok(())
     }
 

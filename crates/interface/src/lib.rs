@@ -8,10 +8,12 @@
 
 mod course_controller;
 mod heading_reference;
+mod mariner_ship;
 mod nomoto_ship;
 
 pub use course_controller::CourseControllerFmu;
 pub use heading_reference::HeadingReferenceFmu;
+pub use mariner_ship::MarinerShipFmu;
 pub use nomoto_ship::NomotoShipFmu;
 
 use fmi2::{Model, ModelInfo};
@@ -23,8 +25,8 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 pub const AUTHOR: &str = "helmsman project";
 
 /// The tables of every FMU of the project.
-pub fn all() -> [&'static ModelInfo; 3] {
-    [&NomotoShipFmu::INFO, &CourseControllerFmu::INFO, &HeadingReferenceFmu::INFO]
+pub fn all() -> [&'static ModelInfo; 4] {
+    [&NomotoShipFmu::INFO, &CourseControllerFmu::INFO, &HeadingReferenceFmu::INFO, &MarinerShipFmu::INFO]
 }
 
 #[cfg(test)]
@@ -57,6 +59,7 @@ mod tests {
         starts_match::<NomotoShipFmu>();
         starts_match::<CourseControllerFmu>();
         starts_match::<HeadingReferenceFmu>();
+        starts_match::<MarinerShipFmu>();
     }
 
     #[test]

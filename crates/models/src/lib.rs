@@ -1,6 +1,8 @@
 //! Ship plant, course controllers and heading reference of Luo & Cong,
 //! "Control for Ship Course-Keeping Using Optimized Support Vector Machines",
-//! Algorithms 9(3):52, 2016, as plain safe Rust.
+//! Algorithms 9(3):52, 2016, as plain safe Rust; plus the Mariner-class cargo
+//! vessel ([`mariner`]), a 3-DOF nonlinear manoeuvring model on which the
+//! controller, designed on a Nomoto model, is tested.
 //!
 //! Equation numbers in the comments are the paper's; where the paper is
 //! ambiguous or wrong the project specification (`SPEC.md`) decides, and the
@@ -17,11 +19,13 @@
 
 pub mod closed_loop;
 pub mod controller;
+pub mod mariner;
 pub mod nomoto;
 pub mod reference;
 
 pub use closed_loop::{Metrics, MetricsAccumulator, Sample, Scenario, simulate, simulate_collect};
 pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
+pub use mariner::{MarinerParams, MarinerShip};
 pub use nomoto::{NomotoParams, NomotoShip};
 pub use reference::{HeadingReference, ReferenceMode, ReferenceParams};
 

@@ -210,9 +210,11 @@ impl NomotoShip {
     /// the pulse is constant within every RK4 step and any sequence of step
     /// sizes gives the same trajectory to RK4 accuracy. On error the ship is
     /// unchanged.
+    ///
+    /// The parameters must have passed `validate()`: they are not re-checked
+    /// on this hot path (an invalid one shows up as a refused non-finite state).
     pub fn step(&mut self, t: f64, h: f64, rudder_command: f64, yaw_disturbance: f64) -> Result<(), String> {
         let p = &self.params;
-        p.validate()?;
         self.check_step(h)?;
         if !t.is_finite() {
             return Err(format!("time t = {t} is not finite"));
@@ -474,8 +476,11 @@ mod tests {
             let mut ship = NomotoShip::new(p, 0.0, 0.0, 0.0);
             // Debug text, because NaN parameters make `==` false.
             let before = format!("{ship:?}");
-            assert!(ship.step(0.0, 0.01, 0.0, 0.0).is_err());
-            assert_eq!(format!("{ship:?}"), before);
+            // step() does not re-validate (hot path): it must not panic, and
+            // whatever it refuses leaves the object unchanged.
+            if ship.step(0.0, 0.01, 0.0, 0.0).is_err() {
+                assert_eq!(format!("{ship:?}"), before);
+            }
         }
     }
 

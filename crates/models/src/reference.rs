@@ -202,9 +202,11 @@ impl HeadingReference {
     /// Advances from `t` to `t + h` with `heading_setpoint` held constant,
     /// by RK4 in equal sub-steps of at most [`MAX_INTERNAL_STEP`]. Harmonic
     /// mode has no state and only checks its arguments. Unchanged on error.
+    ///
+    /// The parameters must have passed `validate()`: they are not re-checked
+    /// on this hot path (an invalid one shows up as a refused non-finite state).
     pub fn step(&mut self, t: f64, h: f64, heading_setpoint: f64) -> Result<(), String> {
         let p = &self.params;
-        p.validate()?;
         self.check_step(h)?;
         if !t.is_finite() {
             return Err(format!("time t = {t} is not finite"));

@@ -29,7 +29,7 @@ mod description;
 mod error;
 pub mod functions;
 mod instance;
-mod logger;
+pub(crate) mod logger;
 pub mod probe;
 
 use std::ffi::{CStr, CString};

@@ -31,30 +31,129 @@ pub fn instantiate(
     guid: Option<&str>,
     callbacks: bool,
 ) -> InstantiateOutcome {
-    let env = Env::new_raw(CString::new(name.unwrap_or("probe")).unwrap_or_default());
+    instantiate_with(
+        fmu,
+        &InstantiateArgs {
+            name,
+            fmu_type,
+            guid: guid.map_or(Guid::Own, Guid::Given),
+            callbacks: if callbacks { Callbacks::Full } else { Callbacks::Null },
+            ..InstantiateArgs::default()
+        },
+    )
+}
+
+/// The `fmuGUID` argument of [`instantiate_with`].
+#[derive(Clone, Copy, Debug)]
+pub enum Guid<'a> {
+    /// The FMU's own GUID (from its modelDescription).
+    Own,
+    /// This string.
+    Given(&'a str),
+    /// A NULL pointer.
+    Null,
+}
+
+/// The `functions` argument of [`instantiate_with`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Callbacks {
+    /// The importer's logger and memory functions.
+    Full,
+    /// A NULL callbacks pointer.
+    Null,
+    /// A struct whose logger is NULL (memory functions set).
+    NoLogger,
+}
+
+/// Arguments of [`instantiate_with`]; `Default` is a correct call.
+#[derive(Clone, Copy, Debug)]
+pub struct InstantiateArgs<'a> {
+    /// `instanceName` (None = NULL).
+    pub name: Option<&'a str>,
+    /// `fmuType` (1 = Co-Simulation).
+    pub fmu_type: c_int,
+    /// `fmuGUID`.
+    pub guid: Guid<'a>,
+    /// `fmuResourceLocation` (None = the FMU's own; Some("") is passed as "").
+    pub resources: Option<&'a str>,
+    /// Whether `fmuResourceLocation` is NULL (overrides `resources`).
+    pub null_resources: bool,
+    /// `functions`.
+    pub callbacks: Callbacks,
+    /// `loggingOn`.
+    pub logging_on: bool,
+}
+
+impl Default for InstantiateArgs<'_> {
+    fn default() -> Self {
+        InstantiateArgs {
+            name: Some("probe"),
+            fmu_type: 1,
+            guid: Guid::Own,
+            resources: None,
+            null_resources: false,
+            callbacks: Callbacks::Full,
+            logging_on: false,
+        }
+    }
+}
+
+/// Calls `fmi2Instantiate` with the given arguments; if a component was
+/// returned, checks that it works (`fmi2SetupExperiment`, `fmi2SetReal` of
+/// nothing) and frees it.
+pub fn instantiate_with(fmu: &Fmu, args: &InstantiateArgs) -> InstantiateOutcome {
+    let env = Env::new_raw(CString::new(args.name.unwrap_or("probe")).unwrap_or_default());
     // SAFETY: `env` is live until freed below; only shared references exist.
     let env_ref = unsafe { env.as_ref() };
-    let guid_c = guid.map(|g| CString::new(g).unwrap_or_default());
-    let guid_ptr = guid_c.as_ref().map_or(fmu.inner.guid_c.as_ptr(), |g| g.as_ptr());
-    let name_ptr = if name.is_some() { env_ref.instance_name.as_ptr() } else { ptr::null() };
-    let cb: *const fmi2CallbackFunctions = if callbacks { &env_ref.callbacks } else { ptr::null() };
+    let mut callbacks = env_ref.callbacks;
+    if args.callbacks == Callbacks::NoLogger {
+        callbacks.logger = None;
+    }
+    let guid_c = match args.guid {
+        Guid::Given(g) => Some(CString::new(g).unwrap_or_default()),
+        _ => None,
+    };
+    let guid_ptr = match args.guid {
+        Guid::Own => fmu.inner.guid_c.as_ptr(),
+        Guid::Given(_) => guid_c.as_ref().map_or(ptr::null(), |g| g.as_ptr()),
+        Guid::Null => ptr::null(),
+    };
+    let res_c = args.resources.map(|r| CString::new(r).unwrap_or_default());
+    let res_ptr = if args.null_resources {
+        ptr::null()
+    } else {
+        res_c.as_ref().map_or(fmu.inner.resource_uri_c.as_ptr(), |r| r.as_ptr())
+    };
+    let name_ptr = if args.name.is_some() { env_ref.instance_name.as_ptr() } else { ptr::null() };
+    let cb: *const fmi2CallbackFunctions = if args.callbacks == Callbacks::Null { ptr::null() } else { &callbacks };
     // SAFETY: every pointer is NULL (deliberately) or a live NUL-terminated string
-    // or callbacks struct; the FMU under test must cope with the NULLs.
+    // or callbacks struct; the FMU under test must cope with the NULLs. The
+    // callbacks struct may be copied but is not needed after the call by a CS FMU
+    // that does not use memory callbacks; it outlives the component anyway.
     let c = unsafe {
         (fmu.inner.functions.fmi2Instantiate)(
             name_ptr,
-            fmu_type,
+            args.fmu_type,
             guid_ptr,
-            fmu.inner.resource_uri_c.as_ptr(),
+            res_ptr,
             cb,
             FMI2_FALSE,
-            FMI2_FALSE,
+            if args.logging_on { FMI2_TRUE } else { FMI2_FALSE },
         )
     };
-    let messages = env_ref.texts_since(0);
+    let mut messages = env_ref.texts_since(0);
     if !c.is_null() {
-        // SAFETY: `c` was just returned by fmi2Instantiate and is freed once.
-        unsafe { (fmu.inner.functions.fmi2FreeInstance)(c) };
+        let f = &fmu.inner.functions;
+        // SAFETY: `c` was just returned by fmi2Instantiate; the calls take plain
+        // values and an empty array; it is freed once.
+        unsafe {
+            let s1 = (f.fmi2SetupExperiment)(c, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0);
+            let s2 = (f.fmi2SetReal)(c, ptr::null(), 0, ptr::null());
+            if s1 != 0 || s2 != 0 {
+                messages.push(format!("the new instance does not work: statuses {s1}, {s2}"));
+            }
+            (f.fmi2FreeInstance)(c);
+        }
     }
     // SAFETY: the component (if any) is freed, so the FMU no longer uses `env`.
     unsafe { Env::free(env) };
@@ -65,8 +164,25 @@ pub fn instantiate(
 /// otherwise valid-looking arguments; returns each function's raw status
 /// (`fmi2FreeInstance` returns nothing and is reported as 0).
 pub fn null_component(fmu: &Fmu) -> Vec<(&'static str, RawStatus)> {
+    // SAFETY: a NULL component is the case under test.
+    unsafe { with_component(fmu, ptr::null_mut()) }
+}
+
+/// Calls every function of `fmu` that takes a component with the component of
+/// `other`, an instance of another FMU (a different model type), and otherwise
+/// valid-looking arguments; returns each function's raw status. `other` must
+/// not change (the FMU must refuse it without using it); `fmi2FreeInstance`
+/// must not free it.
+pub fn foreign_component(fmu: &Fmu, other: &Instance) -> Vec<(&'static str, RawStatus)> {
+    // SAFETY: `other`'s component is live for the whole call (borrowed); it
+    // belongs to another library, which the FMU must detect.
+    unsafe { with_component(fmu, other.component()) }
+}
+
+/// # Safety
+/// `c` is NULL or a live component of some FMU.
+unsafe fn with_component(fmu: &Fmu, c: fmi2Component) -> Vec<(&'static str, RawStatus)> {
     let f = &fmu.inner.functions;
-    let c: fmi2Component = ptr::null_mut();
     let vr = [0u32];
     let mut real = [0.0f64];
     let mut int = [0 as fmi2Integer];
@@ -78,7 +194,7 @@ pub fn null_component(fmu: &Fmu) -> Vec<(&'static str, RawStatus)> {
     let order = [1 as fmi2Integer];
     let cats: [fmi2String; 0] = [];
     // SAFETY: every pointer but the component is valid for the stated length; a
-    // NULL component must be refused by the FMU before any use.
+    // NULL or foreign component must be refused by the FMU before any use.
     unsafe {
         (f.fmi2FreeInstance)(c);
         vec![
@@ -210,4 +326,150 @@ pub fn null_state_pointers(inst: &mut Instance, state: &FmuState) -> [RawStatus;
             (f.fmi2DeSerializeFMUstate)(c, ptr::null(), 16, &mut out),
         ]
     }
+}
+
+/// A call with one deliberately NULL pointer argument, for [`null_pointer`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NullCall {
+    /// fmi2SetDebugLogging with nCategories = 1 and a NULL categories array.
+    DebugLoggingArray,
+    /// fmi2SetDebugLogging with one category that is a NULL string.
+    DebugLoggingEntry,
+    /// fmi2GetString with n = 1 and NULL arrays.
+    GetString,
+    /// fmi2SetString with n = 1 and NULL arrays.
+    SetString,
+    /// fmi2SetString with n = 1, a valid reference array and a NULL string in the values.
+    SetStringEntry,
+    /// fmi2GetStatus with a NULL value pointer.
+    GetStatus,
+    /// fmi2GetRealStatus with a NULL value pointer.
+    GetRealStatus,
+    /// fmi2GetIntegerStatus with a NULL value pointer.
+    GetIntegerStatus,
+    /// fmi2GetBooleanStatus with a NULL value pointer.
+    GetBooleanStatus,
+    /// fmi2GetStringStatus with a NULL value pointer.
+    GetStringStatus,
+    /// fmi2GetFMUstate with a NULL state pointer.
+    GetFmuState,
+    /// fmi2FreeFMUstate with a NULL state pointer.
+    FreeFmuState,
+    /// fmi2SetFMUstate with a NULL state.
+    SetFmuState,
+    /// fmi2SerializedFMUstateSize with a NULL size pointer.
+    StateSize,
+    /// fmi2SerializedFMUstateSize of a NULL state.
+    StateSizeOfNull,
+    /// fmi2SerializeFMUstate into a NULL buffer announced as 1000 bytes.
+    SerializeBuffer,
+    /// fmi2DeSerializeFMUstate of NULL data announced as 16 bytes.
+    DeserializeData,
+    /// fmi2DeSerializeFMUstate with a NULL state out-pointer.
+    DeserializeOut,
+}
+
+impl NullCall {
+    /// Every case.
+    pub const ALL: [NullCall; 18] = [
+        NullCall::DebugLoggingArray,
+        NullCall::DebugLoggingEntry,
+        NullCall::GetString,
+        NullCall::SetString,
+        NullCall::SetStringEntry,
+        NullCall::GetStatus,
+        NullCall::GetRealStatus,
+        NullCall::GetIntegerStatus,
+        NullCall::GetBooleanStatus,
+        NullCall::GetStringStatus,
+        NullCall::GetFmuState,
+        NullCall::FreeFmuState,
+        NullCall::SetFmuState,
+        NullCall::StateSize,
+        NullCall::StateSizeOfNull,
+        NullCall::SerializeBuffer,
+        NullCall::DeserializeData,
+        NullCall::DeserializeOut,
+    ];
+}
+
+/// Makes one [`NullCall`] on `inst`; `state` is a live state of `inst` (used
+/// where the call needs one besides the NULL pointer). Returns the raw status.
+pub fn null_pointer(inst: &mut Instance, call: NullCall, state: &FmuState) -> RawStatus {
+    let f = *inst.functions();
+    let c = inst.component();
+    let s = state.as_ptr();
+    let vr = [0u32];
+    let null_entry: [fmi2String; 1] = [ptr::null()];
+    let blob = [0 as fmi2Byte; 16];
+    let mut out: fmi2FMUstate = ptr::null_mut();
+    let mut size = 0usize;
+    let kind = fmi2StatusKind::fmi2LastSuccessfulTime as c_int;
+    // SAFETY: the component and `state` are live; every pointer is valid for
+    // its stated length except the one deliberately NULL, which the FMU must
+    // refuse without using.
+    unsafe {
+        match call {
+            NullCall::DebugLoggingArray => (f.fmi2SetDebugLogging)(c, FMI2_TRUE, 1, ptr::null()),
+            NullCall::DebugLoggingEntry => (f.fmi2SetDebugLogging)(c, FMI2_TRUE, 1, null_entry.as_ptr()),
+            NullCall::GetString => (f.fmi2GetString)(c, ptr::null(), 1, ptr::null_mut()),
+            NullCall::SetString => (f.fmi2SetString)(c, ptr::null(), 1, ptr::null()),
+            NullCall::SetStringEntry => (f.fmi2SetString)(c, vr.as_ptr(), 1, null_entry.as_ptr()),
+            NullCall::GetStatus => (f.fmi2GetStatus)(c, kind, ptr::null_mut()),
+            NullCall::GetRealStatus => (f.fmi2GetRealStatus)(c, kind, ptr::null_mut()),
+            NullCall::GetIntegerStatus => (f.fmi2GetIntegerStatus)(c, kind, ptr::null_mut()),
+            NullCall::GetBooleanStatus => (f.fmi2GetBooleanStatus)(c, kind, ptr::null_mut()),
+            NullCall::GetStringStatus => (f.fmi2GetStringStatus)(c, kind, ptr::null_mut()),
+            NullCall::GetFmuState => (f.fmi2GetFMUstate)(c, ptr::null_mut()),
+            NullCall::FreeFmuState => (f.fmi2FreeFMUstate)(c, ptr::null_mut()),
+            NullCall::SetFmuState => (f.fmi2SetFMUstate)(c, ptr::null_mut()),
+            NullCall::StateSize => (f.fmi2SerializedFMUstateSize)(c, s, ptr::null_mut()),
+            NullCall::StateSizeOfNull => (f.fmi2SerializedFMUstateSize)(c, ptr::null_mut(), &mut size),
+            NullCall::SerializeBuffer => (f.fmi2SerializeFMUstate)(c, s, ptr::null_mut(), 1000),
+            NullCall::DeserializeData => (f.fmi2DeSerializeFMUstate)(c, ptr::null(), 16, &mut out),
+            NullCall::DeserializeOut => (f.fmi2DeSerializeFMUstate)(c, blob.as_ptr(), blob.len(), ptr::null_mut()),
+        }
+    }
+}
+
+/// The FMU-state functions of `inst` given `state`, a live state of another
+/// instance (of the same or another FMU): fmi2SetFMUstate, fmi2FreeFMUstate,
+/// fmi2SerializedFMUstateSize, fmi2SerializeFMUstate and fmi2GetFMUstate
+/// (asked to overwrite it). Returns the five raw statuses; the FMU must refuse
+/// each without using the state, which stays valid for its owner.
+pub fn foreign_state_calls(inst: &mut Instance, state: &FmuState) -> [RawStatus; 5] {
+    let f = *inst.functions();
+    let c = inst.component();
+    let mut p = state.as_ptr();
+    let mut size = 0usize;
+    let mut buf = [0 as fmi2Byte; 4096];
+    // SAFETY: the component is live and `state` is a live state of another
+    // instance, which the FMU must detect without using it; `p` is a copy, so
+    // the owner's handle is unaffected by what the FMU writes into it.
+    unsafe {
+        let set = (f.fmi2SetFMUstate)(c, p);
+        let free = (f.fmi2FreeFMUstate)(c, &mut p);
+        p = state.as_ptr();
+        let size_status = (f.fmi2SerializedFMUstateSize)(c, p, &mut size);
+        let ser = (f.fmi2SerializeFMUstate)(c, p, buf.as_mut_ptr(), buf.len());
+        let mut q = state.as_ptr();
+        let get = (f.fmi2GetFMUstate)(c, &mut q);
+        // A refusing FMU leaves `q` alone; one that accepted would have replaced it
+        // by a state of its own, freed with `inst`.
+        [set, free, size_status, ser, get]
+    }
+}
+
+/// `fmi2FreeFMUstate` then `fmi2SetFMUstate` with a state pointer of `inst`
+/// that was already freed (use after free by the master): both must be
+/// refused without dereferencing it. The state is consumed.
+pub fn stale_state(inst: &mut Instance, state: FmuState) -> [RawStatus; 3] {
+    let stale = state.as_ptr();
+    let freed = inst.free_fmu_state(state).map_or(3, |_| 0);
+    let f = *inst.functions();
+    let c = inst.component();
+    let mut p = stale;
+    // SAFETY: the component is live; `stale` was freed by the FMU, which must
+    // recognise it as no longer its own without dereferencing it.
+    unsafe { [freed, (f.fmi2SetFMUstate)(c, stale), (f.fmi2FreeFMUstate)(c, &mut p)] }
 }

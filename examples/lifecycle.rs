@@ -1,0 +1,90 @@
+//! Whole lifecycles of every FMU through the FMI C ABI, over and over, for the
+//! leak check (`scripts/leakcheck.sh` runs it under valgrind): per cycle and
+//! FMU, instantiate → setup → initialize → steps with set/get → get, serialize,
+//! deserialize, set, overwrite and free FMU states → a refused call (the error
+//! path with its message) → reset → a second run → terminate → free; every
+//! 10th cycle also a refused fmi2Instantiate (wrong GUID), every 2500th a
+//! fresh load of the .fmu (unzip, dlopen, dlclose).
+//!
+//!     cargo run --release --example lifecycle -- [cycles]    (default 1000)
+
+use std::error::Error;
+
+use fmi2::import::probe::{self, Guid, InstantiateArgs};
+use fmi2::import::{Causality, Fmu, Instance, VarKind};
+
+/// Real inputs and outputs of an FMU, by value reference.
+fn reals(fmu: &Fmu, causality: Causality) -> Vec<u32> {
+    let vars = &fmu.model_description().variables;
+    let real = |v: &&fmi2::import::ScalarVariable| matches!(v.kind, VarKind::Real { .. });
+    vars.iter().filter(real).filter(|v| v.causality == causality).map(|v| v.value_reference).collect()
+}
+
+fn run(i: &mut Instance, inputs: &[u32], outputs: &[u32], steps: usize, k: usize) -> Result<f64, Box<dyn Error>> {
+    i.setup_experiment(None, 0.0, Some(150.0))?;
+    i.enter_initialization_mode()?;
+    i.exit_initialization_mode()?;
+    let mut u = vec![0.0; inputs.len()];
+    let mut y = vec![0.0; outputs.len()];
+    let mut sum = 0.0;
+    for s in 0..steps {
+        for (n, x) in u.iter_mut().enumerate() {
+            *x = 1e-3 * ((k + s + n) % 17) as f64;
+        }
+        i.set_real(inputs, &u)?;
+        i.do_step(s as f64 * 0.01, 0.01, true)?;
+        i.get_real(outputs, &mut y)?;
+        sum += y.iter().sum::<f64>();
+    }
+    Ok(sum)
+}
+
+fn cycle(fmu: &Fmu, inputs: &[u32], outputs: &[u32], k: usize) -> Result<f64, Box<dyn Error>> {
+    let mut i = fmu.instantiate("lifecycle", k.is_multiple_of(2))?;
+    let mut sum = run(&mut i, inputs, outputs, 20, k)?;
+    let mut state = i.get_fmu_state()?;
+    let bytes = i.serialize_fmu_state(&state)?;
+    let copy = i.deserialize_fmu_state(&bytes)?;
+    i.do_step(0.2, 0.01, true)?;
+    i.set_fmu_state(&copy)?;
+    i.update_fmu_state(&mut state)?;
+    i.free_fmu_state(state)?;
+    // `copy` is not freed explicitly: dropping the instance frees it.
+    i.do_step(-1.0, 0.01, true).expect_err("a refused call");
+    i.take_messages();
+    i.reset()?;
+    sum += run(&mut i, inputs, outputs, 10, k)?;
+    i.terminate()?;
+    if k.is_multiple_of(10) {
+        let wrong = InstantiateArgs { guid: Guid::Given("{not-this-fmu}"), ..Default::default() };
+        assert!(!probe::instantiate_with(fmu, &wrong).created);
+    }
+    Ok(sum)
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let cycles: usize = match std::env::args().nth(1) {
+        Some(a) => a.parse().map_err(|_| format!("cycles must be a number, not {a:?}"))?,
+        None => 1000,
+    };
+    let open = || -> Result<Vec<Fmu>, Box<dyn Error>> {
+        helmsman::fmus::ALL.iter().map(|(_, p)| Fmu::open(p).map_err(Into::into)).collect()
+    };
+    let mut fmus = open()?;
+    let ports: Vec<(Vec<u32>, Vec<u32>)> =
+        fmus.iter().map(|f| (reals(f, Causality::Input), reals(f, Causality::Output))).collect();
+    let mut checksum = 0.0;
+    for k in 0..cycles {
+        if k > 0 && k.is_multiple_of(2500) {
+            fmus = open()?;
+        }
+        for (fmu, (inputs, outputs)) in fmus.iter().zip(&ports) {
+            checksum += cycle(fmu, inputs, outputs, k)?;
+        }
+    }
+    for fmu in &fmus {
+        assert_eq!(fmu.live_instances(), 0, "an instance outlived its cycle");
+    }
+    println!("{cycles} lifecycles of {} FMUs done (checksum {checksum:.6e})", fmus.len());
+    Ok(())
+}
