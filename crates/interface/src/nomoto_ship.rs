@@ -34,23 +34,7 @@ const RUDDER_RATE_LIMIT_ENABLED: u32 = 27;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The paper scenario's start values, so a master with no settings reproduces it.
-const P: NomotoParams = NomotoParams {
-    k: -0.95,
-    t: 10.31,
-    alpha: 81.75,
-    t_e: 0.72,
-    c_psi: 0.0,
-    c_r: -2.0,
-    c_r3: 0.0,
-    disturbance_amplitude: 1.5 * DEG,
-    disturbance_start: 50.0,
-    disturbance_end: 51.0,
-    rudder_limit_enabled: false,
-    rudder_limit: 35.0 * DEG,
-    rudder_rate_limit_enabled: false,
-    rudder_rate_limit: 2.3 * DEG,
-    internal_step: 0.01,
-};
+const P: NomotoParams = NomotoParams::PAPER;
 const HEADING_START_VALUE: f64 = 10.0 * DEG;
 
 static VARIABLES: [V; 26] = [

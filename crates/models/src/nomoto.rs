@@ -56,30 +56,33 @@ pub struct NomotoParams {
 }
 
 impl Default for NomotoParams {
-    /// The paper scenario (SPEC §4): the ship of the paper's ref. 41, c_r = −2, a
-    /// 1.5 °/s pulse for 50 s ≤ t < 51 s, steering-gear limits off.
+    /// [`NomotoParams::PAPER`].
     fn default() -> Self {
-        Self {
-            k: -0.95,
-            t: 10.31,
-            alpha: 81.75,
-            t_e: 0.72,
-            c_psi: 0.0,
-            c_r: -2.0,
-            c_r3: 0.0,
-            disturbance_amplitude: 1.5_f64.to_radians(),
-            disturbance_start: 50.0,
-            disturbance_end: 51.0,
-            rudder_limit_enabled: false,
-            rudder_limit: 35.0_f64.to_radians(),
-            rudder_rate_limit_enabled: false,
-            rudder_rate_limit: 2.3_f64.to_radians(),
-            internal_step: 0.01,
-        }
+        Self::PAPER
     }
 }
 
 impl NomotoParams {
+    /// The paper scenario (SPEC §4): the ship of [41], c_r = −2, a
+    /// 1.5 °/s pulse for 50 s ≤ t < 51 s, steering-gear limits off.
+    pub const PAPER: NomotoParams = NomotoParams {
+        k: -0.95,
+        t: 10.31,
+        alpha: 81.75,
+        t_e: 0.72,
+        c_psi: 0.0,
+        c_r: -2.0,
+        c_r3: 0.0,
+        disturbance_amplitude: 1.5_f64.to_radians(),
+        disturbance_start: 50.0,
+        disturbance_end: 51.0,
+        rudder_limit_enabled: false,
+        rudder_limit: 35.0_f64.to_radians(),
+        rudder_rate_limit_enabled: false,
+        rudder_rate_limit: 2.3_f64.to_radians(),
+        internal_step: 0.01,
+    };
+
     /// Checks that the parameters describe a plant that can be integrated;
     /// the message names the offending parameter and its value.
     pub fn validate(&self) -> Result<(), String> {
