@@ -163,6 +163,12 @@ def main():
       f"would. Per thread the ratio is about {ratio(pso_ratio / threads)}. Ours makes one co-simulation "
       f"more (421: the incumbent's start value is evaluated first), and each of its co-simulations goes "
       f"through the FMI C ABI of the three FMUs, whereas the Python reference is a single in-process loop.")
+    need = py["pso_20x20_s"] / 100.0
+    w(f"- **What ≥ 100× would take.** Plain CPython runs this scalar loop at "
+      f"{us(py['closed_loop_s'] / 15000)} per step; the Rust loop takes {us(h['inprocess_closed_loop_s'] / 15000)} "
+      f"in-process and {us(h['fmi_closed_loop_s'] / 15000)} through the FMUs. A 100× faster PSO would have to finish "
+      f"in {sec(need)}, i.e. {ms(need * threads / 421)} per co-simulation on {threads} threads "
+      f"({us(need * threads / 421 / 15000)} per step), against {ms(h['fmi_closed_loop_s'])} measured.")
     w("- **pythonfmu per step.** The target row is fmi2DoStep, the FMU's own step as fmpy calls it "
       "(a ctypes call into the FMU). The master-step row adds one fmpy `setReal` and one `getReal` of "
       "three values; those are fmpy's ctypes marshalling, the same for both FMUs, and dominate our "
