@@ -40,6 +40,23 @@ pub(crate) fn substep_count(h: f64, max_step: f64) -> u64 {
     if n < 1.0 { 1 } else { n as u64 }
 }
 
+/// Refuses a communication step `h` that is not finite and positive or that
+/// would need more than `max_substeps` internal steps of `internal_step`, so a
+/// caller is never frozen by an absurd step.
+pub(crate) fn check_substeps(h: f64, internal_step: f64, max_substeps: u64) -> Result<(), String> {
+    if !h.is_finite() || h <= 0.0 {
+        return Err(format!("step size h = {h} must be finite and > 0"));
+    }
+    let ratio = h / internal_step;
+    if !ratio.is_finite() || ratio * (1.0 - 1e-9) > max_substeps as f64 {
+        return Err(format!(
+            "step size h = {h} would need {:.0} internal steps of {internal_step} s, more than the maximum {max_substeps}",
+            ratio.ceil()
+        ));
+    }
+    Ok(())
+}
+
 /// Tolerance under which two times are the same instant: an edge this close
 /// to a step boundary must not create a sliver sub-step.
 pub(crate) fn time_tolerance(t: f64) -> f64 {

@@ -191,18 +191,7 @@ impl NomotoShip {
     /// Refuses a communication step that is not finite and positive or that
     /// would need more than [`MAX_SUBSTEPS`] internal steps.
     pub fn check_step(&self, h: f64) -> Result<(), String> {
-        if !h.is_finite() || h <= 0.0 {
-            return Err(format!("step size h = {h} must be finite and > 0"));
-        }
-        let ratio = h / self.params.internal_step;
-        if !ratio.is_finite() || ratio * (1.0 - 1e-9) > MAX_SUBSTEPS as f64 {
-            return Err(format!(
-                "step size h = {h} would need {:.0} internal steps of {} s, more than the maximum {MAX_SUBSTEPS}",
-                ratio.ceil(),
-                self.params.internal_step
-            ));
-        }
-        Ok(())
+        crate::check_substeps(h, self.params.internal_step, MAX_SUBSTEPS)
     }
 
     /// Advances the ship from `t` to `t + h` with classical RK4, the rudder
