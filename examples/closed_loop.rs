@@ -5,7 +5,7 @@
 //! can be compared with it sample by sample.
 //!
 //! ```text
-//! cargo run --release --example closed_loop -- [--law 1|2|3] [--svm-enabled true|false] [--csv PATH]
+//! cargo run --release --example closed_loop -- [--law 1|2|3|4] [--svm-enabled true|false] [--csv PATH]
 //! ```
 
 use std::fs::File;
@@ -14,7 +14,7 @@ use std::process::ExitCode;
 
 use models::{Law, Sample, Scenario, simulate_collect};
 
-const USAGE: &str = "usage: closed_loop [--law 1|2|3] [--svm-enabled true|false] [--csv PATH]";
+const USAGE: &str = "usage: closed_loop [--law 1|2|3|4] [--svm-enabled true|false] [--csv PATH]";
 
 /// The command line, parsed by hand (the example has no dependencies).
 #[derive(Debug)]
@@ -47,7 +47,7 @@ fn parse_args(mut it: impl Iterator<Item = String>) -> Result<Option<Args>, Stri
                     .parse::<i32>()
                     .ok()
                     .and_then(Law::from_i32)
-                    .ok_or_else(|| format!("--law must be 1, 2 or 3, not '{v}'"))?;
+                    .ok_or_else(|| format!("--law must be 1, 2, 3 or 4, not '{v}'"))?;
             }
             "--svm-enabled" => {
                 let v = value("--svm-enabled")?;
@@ -84,6 +84,7 @@ fn law_name(law: Law) -> &'static str {
         Law::SvmL2 => "SVM + L2-gain",
         Law::Pd => "PD",
         Law::SvmIdc => "SVM + inverse dynamics",
+        Law::SvmL2Filtered => "SVM + L2-gain, command-filtered",
     }
 }
 

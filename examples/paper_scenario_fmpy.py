@@ -6,7 +6,7 @@ reference and plant outputs, set the controller inputs, read δ_c(t_k) (direct
 feedthrough), set the plant input, then step all three. No start value is set:
 every FMU's defaults are the paper scenario.
 
-    python examples/paper_scenario_fmpy.py [--fmu-dir target/fmu] [--law 1|2|3] [--csv out.csv]
+    python examples/paper_scenario_fmpy.py [--fmu-dir target/fmu] [--law 1|2|3|4] [--csv out.csv]
 
 As a module: `run(fmu_dir, law, t_end, step, params, on_sample)` returns
 (metrics, samples); `ClosedLoop` exposes the single steps (sample, step, FMU
@@ -22,7 +22,7 @@ import sys
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-LAWS = {1: "SVM + L2-gain", 2: "PD", 3: "SVM + inverse dynamics"}
+LAWS = {1: "SVM + L2-gain", 2: "PD", 3: "SVM + inverse dynamics", 4: "SVM + L2-gain, command-filtered"}
 
 # Columns of a sample, as in the CSV and the Rust example's CSV.
 COLUMNS = ("time", "heading", "yaw_rate", "rudder_angle", "rudder_command", "heading_desired", "yaw_rate_desired")
@@ -197,7 +197,7 @@ def write_csv(path, samples):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fmu-dir", default=os.path.join(os.path.dirname(__file__), "..", "target", "fmu"))
-    ap.add_argument("--law", type=int, choices=[1, 2, 3], action="append")
+    ap.add_argument("--law", type=int, choices=[1, 2, 3, 4], action="append")
     ap.add_argument("--csv", help="write the samples of the (last) law to this CSV file")
     args = ap.parse_args()
     print(f"{'law':<26} {'yaw-rate RMSE':>14} {'heading RMSE':>13} {'IAE':>9} {'max|δc|':>9} {'TV(δc)':>9}")

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{d6d62425-328c-53ef-bcc0-aff9290418b9}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, or SVM + inverse dynamic compensation" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{45e9c8c1-02ef-5981-9851-326b0337b9a1}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -179,8 +179,60 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="law" valueReference="50" description="Control law: 1 = SVM + L2-gain, 2 = PD, 3 = SVM + inverse dynamic compensation" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="3" start="1"/>
+    <ScalarVariable name="law" valueReference="50" description="Control law: 1 = SVM + L2-gain, 2 = PD, 3 = SVM + inverse dynamic compensation, 4 = SVM + L2-gain with command filters (saturation-aware)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="4" start="1"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="svm_dictionary" valueReference="44" description="Support vectors: false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="svm_term_alpha" valueReference="60" description="SVM term Σα&apos;·k of the heading channel" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="svm_term_beta" valueReference="61" description="SVM term Σβ&apos;·k of the servo channel" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="delta_filtered" valueReference="62" description="Law 4: filtered desired rudder δ_f (C6); else δ_d" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="chi1" valueReference="63" description="Law 4: compensating signal χ1 (C7)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="chi2" valueReference="64" description="Law 4: compensating signal χ2 (C7)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="yaw_rate_command" valueReference="65" description="Law 4: filtered yaw-rate command r_c (C2); else r_d + λe" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="svm_rate_scale" valueReference="70" description="r_s, yaw-rate scale of the SVM dictionary, &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="svm_accel_scale" valueReference="71" description="a_s, yaw-acceleration scale of the SVM dictionary, &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/s2" displayUnit="deg/s2" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="filter_rudder_limit" valueReference="72" description="Law 4: magnitude limit M of the rudder command filter" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.5585053606381855"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="filter_rudder_rate_limit" valueReference="73" description="Law 4: rate limit R of the rudder command filter" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" start="0.03490658503988659"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="filter_omega" valueReference="74" description="Law 4: natural frequency ω_f of the command filters, &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" start="10"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="filter_margin" valueReference="75" description="Law 4: share ρ ∈ (0, 1] of M, R the yaw-rate command may use" causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.8"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -195,18 +247,30 @@
       <Unknown index="15" dependencies="2 3 4 5 6 7"/>
       <Unknown index="16" dependencies="2 3 4 5 6 7"/>
       <Unknown index="17" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="39" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="40" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="41" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="42" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="43" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="44" dependencies="2 3 4 5 6 7"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
+      <Unknown index="8" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="14" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="15" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="16" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
-      <Unknown index="17" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37"/>
+      <Unknown index="13" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="14" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="15" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="16" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="17" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="39" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="40" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="41" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="42" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="43" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
+      <Unknown index="44" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HeadingReference" guid="{c397a727-5387-56a0-825d-27364b861053}" description="Desired heading with consistent yaw rate and acceleration: harmonic or a filtered course change" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HeadingReference" guid="{c92adbf9-f01c-5e50-959d-c367abe998d3}" description="Desired heading with consistent yaw rate and acceleration: harmonic or a filtered course change" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HeadingReference" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -19,6 +19,9 @@
     </Unit>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="s2/rad2">
+      <BaseUnit s="2" rad="-2"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -84,8 +87,44 @@
       <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="mode" valueReference="10" description="1 = harmonic (paper scenario), 2 = setpoint through the reference filter" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="mode" valueReference="10" description="1 = harmonic (paper scenario), 2 = setpoint through the reference filter, 3 = as 2 with limits from the ship and steering gear" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="1"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="ship_K" valueReference="20" description="Mode 3: the ship&apos;s rudder gain K (only |K| matters), ≠ 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="-0.95"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="ship_T" valueReference="21" description="Mode 3: the ship&apos;s time constant T, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="10.31"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="ship_alpha" valueReference="22" description="Mode 3: the ship&apos;s cubic coefficient α, ≥ 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s2/rad2" min="0" start="81.75"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="rudder_limit" valueReference="23" description="Mode 3: rudder angle limit δ_max of the steering gear, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" start="0.6108652381980153"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="rudder_rate_limit" valueReference="24" description="Mode 3: rudder rate limit of the steering gear, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.04014257279586958"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="rudder_margin" valueReference="25" description="Mode 3: share ρ ∈ (0, 1] of the rudder limits the reference may use" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="limit_yaw_rate" valueReference="30" description="Rate limit r_max in force (mode 3: eq. R1)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="limit_yaw_accel" valueReference="31" description="Acceleration limit a_max in force (mode 3: eq. R2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s2" displayUnit="deg/s2"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="limit_yaw_jerk" valueReference="32" description="Jerk limit j_max in force (mode 3: eq. R3; else 1e300, none)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -98,6 +137,9 @@
       <Unknown index="3" dependencies="6 7 8 13 14"/>
       <Unknown index="4" dependencies="6 7 8 13 14"/>
       <Unknown index="5" dependencies="6 7 8 13 14"/>
+      <Unknown index="21" dependencies="11 12 14 15 16 17 18 19 20"/>
+      <Unknown index="22" dependencies="11 12 14 15 16 17 18 19 20"/>
+      <Unknown index="23" dependencies="11 12 14 15 16 17 18 19 20"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

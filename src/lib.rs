@@ -6,6 +6,7 @@
 //! ([`plot`]); the `helmsman` binary is its command line.
 
 pub mod bench;
+pub mod experiment;
 pub mod identify;
 pub mod master;
 pub mod plot;

@@ -39,6 +39,8 @@ enum Command {
     Identify(helmsman::identify::IdentifyArgs),
     /// Measure the closed loop in-process and through the FMUs, per-call costs and PSO 20×20.
     Bench(BenchArgs),
+    /// Run the studies beyond the paper (law 4, SVM dictionary, Monte Carlo, PSO landscape); write EXPERIMENTS.md.
+    Experiment(helmsman::experiment::ExperimentArgs),
 }
 
 #[derive(Args)]
@@ -69,6 +71,8 @@ enum Law {
     Pd,
     /// 3: SVM + inverse dynamic compensation.
     Idc,
+    /// 4: SVM + L2-gain with command filters (saturation-aware; set its gains, docs/law4.md).
+    Filtered,
 }
 
 impl Law {
@@ -77,6 +81,7 @@ impl Law {
             Law::Svm => 1,
             Law::Pd => 2,
             Law::Idc => 3,
+            Law::Filtered => 4,
         }
     }
     fn label(n: i64) -> &'static str {
@@ -84,6 +89,7 @@ impl Law {
             1 => "SVM + L2-gain",
             2 => "PD",
             3 => "SVM + inverse dynamics",
+            4 => "SVM + L2-gain, command-filtered",
             _ => "?",
         }
     }
@@ -181,6 +187,7 @@ fn main() -> ExitCode {
         Command::Tune(a) => run_tune(a, &fmu_dir),
         Command::Compare(a) => compare(a, &fmu_dir),
         Command::Identify(a) => helmsman::identify::run(a, &fmu_dir),
+        Command::Experiment(a) => helmsman::experiment::run(a),
         Command::Bench(a) => bench(a, &fmu_dir),
     };
     match result {

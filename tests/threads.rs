@@ -39,7 +39,7 @@ fn concurrent(n: usize) {
     let scenario = Scenario::paper();
     let (cache, fmus) = loaded();
     // The serial reference: each law once, in this thread.
-    let serial: Vec<Vec<u64>> = (1..=3)
+    let serial: Vec<Vec<u64>> = (1..=4)
         .map(|law| {
             let mut c = cache.clone();
             run(&mut System::new(&scenario, &mut c, &[]).unwrap(), law)
@@ -53,7 +53,7 @@ fn concurrent(n: usize) {
                 let mut sys = System::new(&scenario, &mut cache, &[]).unwrap();
                 barrier.wait(); // every thread has its instances now
                 barrier.wait(); // the main thread has counted them
-                let law = (k % 3) as i64 + 1;
+                let law = (k % 4) as i64 + 1;
                 let first = run(&mut sys, law);
                 let second = run(&mut sys, law); // reused through fmi2Reset
                 (law, first, second)

@@ -59,6 +59,15 @@ def test_rust_loop_and_fmu_loop_agree(paper_runs, tmp_path, law):
     assert float(line.split()[1]) == pytest.approx(rmse, rel=1e-6)
 
 
+def test_law4_rust_loop_and_fmu_loop_agree(tmp_path):
+    """Law 4 (command filters, compensating signals) through fmpy is the in-process loop."""
+    _, fmu_samples = run(4, prefix="law4-")
+    _, rust_samples = run_rust_example(tmp_path, "--law", 4)
+    diff = max_abs_diff(rust_samples, fmu_samples)
+    print(f"law 4: max |Rust − FMU| = {diff:.3e}")
+    assert len(fmu_samples) == 15001 and diff < 1e-9
+
+
 def test_svm_ablation_changes_rmse_by_less_than_a_tenth_percent(paper_runs, tmp_path):
     m_on, on = paper_runs[1]
     m_off, off = run(1, prefix="ablation-", params={("controller", "svm_enabled"): False})
@@ -279,7 +288,7 @@ def test_unknown_reference_mode_is_refused():
     try:
         ref.slave.setupExperiment(startTime=0.0)
         ref.slave.enterInitializationMode()
-        refused(ref, lambda: ref.set("mode", 3), "'mode'")
+        refused(ref, lambda: ref.set("mode", 4), "'mode'")
         assert ref.get("mode") == 1
     finally:
         ref.close()

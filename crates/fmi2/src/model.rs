@@ -221,6 +221,13 @@ impl Variable {
         self.variability = Variability::Tunable;
         self
     }
+    /// A parameter the FMU computes from the others during initialization.
+    pub const fn calculated_parameter(mut self) -> Self {
+        self.causality = Causality::CalculatedParameter;
+        self.variability = Variability::Fixed;
+        self.initial = Some(Initial::Calculated);
+        self
+    }
     /// A continuous input (start value required by the standard).
     pub const fn input(mut self) -> Self {
         self.causality = Causality::Input;

@@ -1,5 +1,6 @@
 //! `CourseController`: the three control laws of SPEC §2 (SVM + L2-gain, PD,
-//! SVM + inverse dynamic compensation), chosen by the Integer parameter `law`.
+//! SVM + inverse dynamic compensation) and law 4 (SVM + L2-gain by
+//! command-filtered backstepping), chosen by the Integer parameter `law`.
 //!
 //! Timing (SPEC §8): `rudder_command` has direct feedthrough — after the inputs
 //! are set at t_k it is δ_c(t_k) from those inputs and the internal state as of
@@ -44,7 +45,20 @@ const SVM_ENABLED: u32 = 40;
 const LITERAL_PD_SIGN: u32 = 41;
 const LITERAL_ZETA: u32 = 42;
 const COMMAND_LIMIT_ENABLED: u32 = 43;
+const SVM_DICTIONARY: u32 = 44;
 const LAW: u32 = 50;
+const SVM_TERM_ALPHA: u32 = 60;
+const SVM_TERM_BETA: u32 = 61;
+const DELTA_FILTERED: u32 = 62;
+const CHI1: u32 = 63;
+const CHI2: u32 = 64;
+const YAW_RATE_COMMAND: u32 = 65;
+const SVM_RATE_SCALE: u32 = 70;
+const SVM_ACCEL_SCALE: u32 = 71;
+const FILTER_RUDDER_LIMIT: u32 = 72;
+const FILTER_RUDDER_RATE_LIMIT: u32 = 73;
+const FILTER_OMEGA: u32 = 74;
+const FILTER_MARGIN: u32 = 75;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const ALL_INPUTS: &[u32] = &[HEADING_DESIRED, YAW_RATE_DESIRED, YAW_ACCEL_DESIRED, HEADING, YAW_RATE, RUDDER_ANGLE];
@@ -75,6 +89,13 @@ const FEEDTHROUGH_AND_PARAMETERS: &[u32] = &[
     LITERAL_PD_SIGN,
     LITERAL_ZETA,
     COMMAND_LIMIT_ENABLED,
+    SVM_DICTIONARY,
+    SVM_RATE_SCALE,
+    SVM_ACCEL_SCALE,
+    FILTER_RUDDER_LIMIT,
+    FILTER_RUDDER_RATE_LIMIT,
+    FILTER_OMEGA,
+    FILTER_MARGIN,
 ];
 
 const fn input(name: &'static str, vr: u32, description: &'static str, unit: fmi2::Unit) -> V {
@@ -95,7 +116,7 @@ const fn gain(name: &'static str, vr: u32, description: &'static str, start: f64
     V::real(name, vr, description).tunable().start(start)
 }
 
-static VARIABLES: [V; 37] = [
+static VARIABLES: [V; 50] = [
     V::time(0),
     input("heading_desired", HEADING_DESIRED, "Desired heading ψ_d", units::RAD),
     input("yaw_rate_desired", YAW_RATE_DESIRED, "Desired yaw rate r_d = ψ_d'", units::RAD_PER_S),
@@ -154,9 +175,44 @@ static VARIABLES: [V; 37] = [
     V::boolean("command_limit_enabled", COMMAND_LIMIT_ENABLED, "Clamp δ_c to ±command_limit")
         .tunable()
         .bool_start(false),
-    V::integer("law", LAW, "Control law: 1 = SVM + L2-gain, 2 = PD, 3 = SVM + inverse dynamic compensation")
-        .parameter()
-        .int_start(1, 1, 3),
+    V::integer(
+        "law",
+        LAW,
+        "Control law: 1 = SVM + L2-gain, 2 = PD, 3 = SVM + inverse dynamic compensation, 4 = SVM + L2-gain with command filters (saturation-aware)",
+    )
+    .parameter()
+    .int_start(1, 1, 4),
+    V::boolean(
+        "svm_dictionary",
+        SVM_DICTIONARY,
+        "Support vectors: false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]",
+    )
+    .parameter()
+    .bool_start(false),
+    feedthrough("svm_term_alpha", SVM_TERM_ALPHA, "SVM term Σα'·k of the heading channel", ALL_INPUTS),
+    feedthrough("svm_term_beta", SVM_TERM_BETA, "SVM term Σβ'·k of the servo channel", ALL_INPUTS).unit(units::RAD),
+    feedthrough("delta_filtered", DELTA_FILTERED, "Law 4: filtered desired rudder δ_f (C6); else δ_d", ALL_INPUTS)
+        .unit(units::RAD),
+    feedthrough("chi1", CHI1, "Law 4: compensating signal χ1 (C7)", ALL_INPUTS).unit(units::RAD),
+    feedthrough("chi2", CHI2, "Law 4: compensating signal χ2 (C7)", ALL_INPUTS).unit(units::RAD_PER_S),
+    feedthrough("yaw_rate_command", YAW_RATE_COMMAND, "Law 4: filtered yaw-rate command r_c (C2); else r_d + λe", ALL_INPUTS)
+        .unit(units::RAD_PER_S),
+    gain("svm_rate_scale", SVM_RATE_SCALE, "r_s, yaw-rate scale of the SVM dictionary, > 0", 0.05)
+        .unit(units::RAD_PER_S),
+    gain("svm_accel_scale", SVM_ACCEL_SCALE, "a_s, yaw-acceleration scale of the SVM dictionary, > 0", 0.005)
+        .unit(units::RAD_PER_S2),
+    gain("filter_rudder_limit", FILTER_RUDDER_LIMIT, "Law 4: magnitude limit M of the rudder command filter", 32.0 * DEG)
+        .unit(units::RAD),
+    gain(
+        "filter_rudder_rate_limit",
+        FILTER_RUDDER_RATE_LIMIT,
+        "Law 4: rate limit R of the rudder command filter",
+        2.0 * DEG,
+    )
+    .unit(units::RAD_PER_S),
+    gain("filter_omega", FILTER_OMEGA, "Law 4: natural frequency ω_f of the command filters, > 0", 10.0)
+        .unit(units::PER_S),
+    gain("filter_margin", FILTER_MARGIN, "Law 4: share ρ ∈ (0, 1] of M, R the yaw-rate command may use", 0.8),
 ];
 
 /// CourseController as an FMU: the controller, its held inputs, and a cache of
@@ -186,6 +242,12 @@ fn set_param(p: &mut ControllerParams, vr: u32, v: f64) {
         ALPHA => p.alpha = v,
         T_E => p.t_e = v,
         COMMAND_LIMIT => p.command_limit = v,
+        SVM_RATE_SCALE => p.svm_rate_scale = v,
+        SVM_ACCEL_SCALE => p.svm_accel_scale = v,
+        FILTER_RUDDER_LIMIT => p.filter_rudder_limit = v,
+        FILTER_RUDDER_RATE_LIMIT => p.filter_rudder_rate_limit = v,
+        FILTER_OMEGA => p.filter_omega = v,
+        FILTER_MARGIN => p.filter_margin = v,
         _ => {}
     }
 }
@@ -199,7 +261,7 @@ impl CourseControllerFmu {
 impl Model for CourseControllerFmu {
     const INFO: ModelInfo = ModelInfo {
         model_identifier: "CourseController",
-        description: "Ship course-keeping controller of Luo & Cong (2016): SVM + L2-gain, PD, or SVM + inverse dynamic compensation",
+        description: "Ship course-keeping controller of Luo & Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law",
         version: crate::VERSION,
         author: crate::AUTHOR,
         variables: &VARIABLES,
@@ -227,7 +289,7 @@ impl Model for CourseControllerFmu {
     fn check_integer(&self, vr: u32, v: i32) -> Result<(), String> {
         match (vr, Law::from_i32(v)) {
             (LAW, None) => {
-                Err("law must be 1 (SVM + L2-gain), 2 (PD) or 3 (SVM + inverse dynamic compensation)".into())
+                Err("law must be 1 (SVM + L2-gain), 2 (PD), 3 (SVM + inverse dynamic compensation) or 4 (SVM + L2-gain with command filters)".into())
             }
             _ => Ok(()),
         }
@@ -262,6 +324,7 @@ impl Model for CourseControllerFmu {
             LITERAL_PD_SIGN => p.literal_pd_sign = v,
             LITERAL_ZETA => p.literal_zeta_in_command = v,
             COMMAND_LIMIT_ENABLED => p.command_limit_enabled = v,
+            SVM_DICTIONARY => p.svm_dictionary = v,
             _ => {}
         }
     }
@@ -291,6 +354,12 @@ impl Model for CourseControllerFmu {
             ALPHA => p.alpha,
             T_E => p.t_e,
             COMMAND_LIMIT => p.command_limit,
+            SVM_RATE_SCALE => p.svm_rate_scale,
+            SVM_ACCEL_SCALE => p.svm_accel_scale,
+            FILTER_RUDDER_LIMIT => p.filter_rudder_limit,
+            FILTER_RUDDER_RATE_LIMIT => p.filter_rudder_rate_limit,
+            FILTER_OMEGA => p.filter_omega,
+            FILTER_MARGIN => p.filter_margin,
             _ => {
                 let o = self.outputs();
                 match vr {
@@ -304,6 +373,12 @@ impl Model for CourseControllerFmu {
                     XI => o.xi,
                     V1 => o.v1,
                     DELTA_D => o.delta_d,
+                    SVM_TERM_ALPHA => o.svm_term_alpha,
+                    SVM_TERM_BETA => o.svm_term_beta,
+                    DELTA_FILTERED => o.delta_filtered,
+                    CHI1 => o.chi1,
+                    CHI2 => o.chi2,
+                    YAW_RATE_COMMAND => o.yaw_rate_command,
                     _ => f64::NAN,
                 }
             }
@@ -324,6 +399,7 @@ impl Model for CourseControllerFmu {
             LITERAL_PD_SIGN => p.literal_pd_sign,
             LITERAL_ZETA => p.literal_zeta_in_command,
             COMMAND_LIMIT_ENABLED => p.command_limit_enabled,
+            SVM_DICTIONARY => p.svm_dictionary,
             _ => false,
         }
     }

@@ -19,11 +19,22 @@ const MAX_YAW_RATE: u32 = 16;
 const MAX_YAW_ACCEL: u32 = 17;
 const HEADING_START: u32 = 18;
 const MODE: u32 = 10;
+const SHIP_K: u32 = 20;
+const SHIP_T: u32 = 21;
+const SHIP_ALPHA: u32 = 22;
+const RUDDER_LIMIT: u32 = 23;
+const RUDDER_RATE_LIMIT: u32 = 24;
+const RUDDER_MARGIN: u32 = 25;
+const LIMIT_YAW_RATE: u32 = 30;
+const LIMIT_YAW_ACCEL: u32 = 31;
+const LIMIT_YAW_JERK: u32 = 32;
+const ALL_PARAMETERS: &[u32] =
+    &[MODE, MAX_YAW_RATE, MAX_YAW_ACCEL, SHIP_K, SHIP_T, SHIP_ALPHA, RUDDER_LIMIT, RUDDER_RATE_LIMIT, RUDDER_MARGIN];
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const START_KNOWNS: &[u32] = &[MODE, AMPLITUDE, PERIOD, OFFSET, HEADING_START];
 
-static VARIABLES: [V; 14] = [
+static VARIABLES: [V; 23] = [
     V::time(0),
     V::real("heading_setpoint", HEADING_SETPOINT, "Commanded course (mode 2), filtered into ψ_d")
         .input()
@@ -64,9 +75,48 @@ static VARIABLES: [V; 14] = [
         .start(0.2 * DEG)
         .min(0.0),
     V::real("heading_start", HEADING_START, "Mode 2: initial ψ_d").parameter().unit(units::RAD).start(0.0),
-    V::integer("mode", MODE, "1 = harmonic (paper scenario), 2 = setpoint through the reference filter")
+    V::integer(
+        "mode",
+        MODE,
+        "1 = harmonic (paper scenario), 2 = setpoint through the reference filter, 3 = as 2 with limits from the ship and steering gear",
+    )
+    .parameter()
+    .int_start(1, 1, 3),
+    V::real("ship_K", SHIP_K, "Mode 3: the ship's rudder gain K (only |K| matters), ≠ 0")
         .parameter()
-        .int_start(1, 1, 2),
+        .unit(units::PER_S)
+        .start(-0.95),
+    V::real("ship_T", SHIP_T, "Mode 3: the ship's time constant T, > 0").parameter().unit(units::S).start(10.31).min(0.0),
+    V::real("ship_alpha", SHIP_ALPHA, "Mode 3: the ship's cubic coefficient α, ≥ 0")
+        .parameter()
+        .unit(units::S2_PER_RAD2)
+        .start(81.75)
+        .min(0.0),
+    V::real("rudder_limit", RUDDER_LIMIT, "Mode 3: rudder angle limit δ_max of the steering gear, > 0")
+        .parameter()
+        .unit(units::RAD)
+        .start(35.0 * DEG)
+        .min(0.0),
+    V::real("rudder_rate_limit", RUDDER_RATE_LIMIT, "Mode 3: rudder rate limit of the steering gear, > 0")
+        .parameter()
+        .unit(units::RAD_PER_S)
+        .start(2.3 * DEG)
+        .min(0.0),
+    V::real("rudder_margin", RUDDER_MARGIN, "Mode 3: share ρ ∈ (0, 1] of the rudder limits the reference may use")
+        .parameter()
+        .start(0.5)
+        .range(0.0, 1.0),
+    V::real("limit_yaw_rate", LIMIT_YAW_RATE, "Rate limit r_max in force (mode 3: eq. R1)")
+        .calculated_parameter()
+        .unit(units::RAD_PER_S)
+        .initially_depends_on(ALL_PARAMETERS),
+    V::real("limit_yaw_accel", LIMIT_YAW_ACCEL, "Acceleration limit a_max in force (mode 3: eq. R2)")
+        .calculated_parameter()
+        .unit(units::RAD_PER_S2)
+        .initially_depends_on(ALL_PARAMETERS),
+    V::real("limit_yaw_jerk", LIMIT_YAW_JERK, "Jerk limit j_max in force (mode 3: eq. R3; else 1e300, none)")
+        .calculated_parameter()
+        .initially_depends_on(ALL_PARAMETERS),
 ];
 
 /// HeadingReference as an FMU: the reference generator, its input and the time.
@@ -96,6 +146,12 @@ fn set_param(p: &mut ReferenceParams, vr: u32, v: f64) {
         MAX_YAW_RATE => p.max_yaw_rate = v,
         MAX_YAW_ACCEL => p.max_yaw_accel = v,
         HEADING_START => p.heading_start = v,
+        SHIP_K => p.ship_k = v,
+        SHIP_T => p.ship_t = v,
+        SHIP_ALPHA => p.ship_alpha = v,
+        RUDDER_LIMIT => p.rudder_limit = v,
+        RUDDER_RATE_LIMIT => p.rudder_rate_limit = v,
+        RUDDER_MARGIN => p.rudder_margin = v,
         _ => {}
     }
 }
@@ -131,7 +187,7 @@ impl Model for HeadingReferenceFmu {
 
     fn check_integer(&self, vr: u32, v: i32) -> Result<(), String> {
         match (vr, ReferenceMode::from_i32(v)) {
-            (MODE, None) => Err("mode must be 1 (harmonic) or 2 (setpoint through the reference filter)".into()),
+            (MODE, None) => Err("mode must be 1 (harmonic), 2 (setpoint through the reference filter) or 3 (setpoint, limits from the ship)".into()),
             _ => Ok(()),
         }
     }
@@ -176,6 +232,16 @@ impl Model for HeadingReferenceFmu {
             MAX_YAW_RATE => p.max_yaw_rate,
             MAX_YAW_ACCEL => p.max_yaw_accel,
             HEADING_START => p.heading_start,
+            SHIP_K => p.ship_k,
+            SHIP_T => p.ship_t,
+            SHIP_ALPHA => p.ship_alpha,
+            RUDDER_LIMIT => p.rudder_limit,
+            RUDDER_RATE_LIMIT => p.rudder_rate_limit,
+            RUDDER_MARGIN => p.rudder_margin,
+            LIMIT_YAW_RATE => self.reference.limits.max_yaw_rate,
+            LIMIT_YAW_ACCEL => self.reference.limits.max_yaw_accel,
+            // A finite stand-in for "no limit": FMI Reals may not be infinite.
+            LIMIT_YAW_JERK => self.reference.limits.max_yaw_jerk.min(1e300),
             _ => f64::NAN,
         }
     }

@@ -7,6 +7,7 @@
 //! the reference from t_k to t_k + h.
 
 use crate::controller::{ControllerInputs, ControllerParams, CourseController};
+use crate::mariner::MarinerShip;
 use crate::nomoto::{NomotoParams, NomotoShip};
 use crate::reference::{HeadingReference, ReferenceParams};
 use serde::{Deserialize, Serialize};
@@ -205,20 +206,73 @@ fn nan_max(a: f64, b: f64) -> f64 {
     if a.is_nan() || b.is_nan() { f64::NAN } else { a.max(b) }
 }
 
+/// A ship the in-process loop can steer: measured heading, yaw rate and
+/// rudder angle, and a step with the rudder command held.
+pub trait Plant {
+    /// ψ (rad).
+    fn heading(&self) -> f64;
+    /// r (rad/s).
+    fn yaw_rate(&self) -> f64;
+    /// δ (rad), helm sign.
+    fn rudder_angle(&self) -> f64;
+    /// Advances from `t` to `t + h` with δ_c held; unchanged on error.
+    fn advance(&mut self, t: f64, h: f64, rudder_command: f64) -> Result<(), String>;
+}
+
+impl Plant for NomotoShip {
+    fn heading(&self) -> f64 {
+        self.heading
+    }
+    fn yaw_rate(&self) -> f64 {
+        self.yaw_rate
+    }
+    fn rudder_angle(&self) -> f64 {
+        self.rudder_angle
+    }
+    fn advance(&mut self, t: f64, h: f64, rudder_command: f64) -> Result<(), String> {
+        self.step(t, h, rudder_command, 0.0)
+    }
+}
+
+impl Plant for MarinerShip {
+    fn heading(&self) -> f64 {
+        MarinerShip::heading(self)
+    }
+    fn yaw_rate(&self) -> f64 {
+        MarinerShip::yaw_rate(self)
+    }
+    fn rudder_angle(&self) -> f64 {
+        MarinerShip::rudder_angle(self)
+    }
+    fn advance(&mut self, _t: f64, h: f64, rudder_command: f64) -> Result<(), String> {
+        self.step(h, rudder_command)
+    }
+}
+
 /// Runs the scenario, calling `on_sample` at every sample k = 0..=N, and
 /// returns the metrics. Fails (naming the model and time) if a parameter is
 /// invalid or a model refuses a step, e.g. because its state diverged.
-pub fn simulate(s: &Scenario, mut on_sample: impl FnMut(&Sample)) -> Result<Metrics, String> {
+pub fn simulate(s: &Scenario, on_sample: impl FnMut(&Sample)) -> Result<Metrics, String> {
     s.ship.validate().map_err(|e| format!("ship: {e}"))?;
+    let mut ship = NomotoShip::new(s.ship.clone(), s.heading_start, s.yaw_rate_start, s.rudder_angle_start);
+    ship.validate_state().map_err(|e| format!("ship: {e}"))?;
+    ship.check_step(s.step).map_err(|e| format!("ship: {e}"))?;
+    simulate_plant(&mut ship, s, on_sample)
+}
+
+/// [`simulate`] with any [`Plant`] in place of the scenario's Nomoto ship
+/// (`s.ship` and the start state are then unused).
+pub fn simulate_plant(
+    ship: &mut impl Plant,
+    s: &Scenario,
+    mut on_sample: impl FnMut(&Sample),
+) -> Result<Metrics, String> {
     s.controller.validate().map_err(|e| format!("controller: {e}"))?;
     s.reference.validate().map_err(|e| format!("reference: {e}"))?;
     let n = s.steps()?;
     let h = s.step;
-    let mut ship = NomotoShip::new(s.ship.clone(), s.heading_start, s.yaw_rate_start, s.rudder_angle_start);
-    ship.validate_state().map_err(|e| format!("ship: {e}"))?;
     let mut ctrl = CourseController::new(s.controller.clone());
     let mut reference = HeadingReference::new(s.reference.clone());
-    ship.check_step(h).map_err(|e| format!("ship: {e}"))?;
     reference.check_step(h).map_err(|e| format!("reference: {e}"))?;
 
     let mut acc = MetricsAccumulator::new(h);
@@ -230,16 +284,16 @@ pub fn simulate(s: &Scenario, mut on_sample: impl FnMut(&Sample)) -> Result<Metr
             heading_desired: psi_d,
             yaw_rate_desired: r_d,
             yaw_accel_desired: a_d,
-            heading: ship.heading,
-            yaw_rate: ship.yaw_rate,
-            rudder_angle: ship.rudder_angle,
+            heading: ship.heading(),
+            yaw_rate: ship.yaw_rate(),
+            rudder_angle: ship.rudder_angle(),
         };
         let out = ctrl.outputs(&inputs);
         let sample = Sample {
             time: t,
-            heading: ship.heading,
-            yaw_rate: ship.yaw_rate,
-            rudder_angle: ship.rudder_angle,
+            heading: inputs.heading,
+            yaw_rate: inputs.yaw_rate,
+            rudder_angle: inputs.rudder_angle,
             rudder_command: out.rudder_command,
             heading_desired: psi_d,
             yaw_rate_desired: r_d,
@@ -259,7 +313,7 @@ pub fn simulate(s: &Scenario, mut on_sample: impl FnMut(&Sample)) -> Result<Metr
             break;
         }
         ctrl.step(&inputs, h).map_err(|e| format!("controller at t={t}: {e}"))?;
-        ship.step(t, h, out.rudder_command, 0.0).map_err(|e| format!("ship at t={t}: {e}"))?;
+        ship.advance(t, h, out.rudder_command).map_err(|e| format!("ship at t={t}: {e}"))?;
         reference.step(t, h, s.heading_setpoint).map_err(|e| format!("reference at t={t}: {e}"))?;
     }
     Ok(acc.finish())

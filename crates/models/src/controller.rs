@@ -1,6 +1,8 @@
 //! Course controllers of the paper (SPEC §2): the SVM + L2-gain law
 //! (eq. 11, 16, 30, 31, 33), the PD baseline (eq. 50, sign corrected) and
-//! SVM + inverse dynamic compensation (eq. 51–54).
+//! SVM + inverse dynamic compensation (eq. 51–54); plus law 4, the SVM +
+//! L2-gain design made saturation-aware by command-filtered backstepping
+//! (derivation in `crates/interface/doc/CourseController.html`, eq. C1–C12).
 //!
 //! The controller is sampled: [`CourseController::outputs`] is the direct
 //! feedthrough δ_c(t_k) from the inputs at t_k and the internal state as of
@@ -20,6 +22,10 @@ pub enum Law {
     Pd = 2,
     /// SVM + inverse dynamic compensation, eq. (54) (SPEC §2.3).
     SvmIdc = 3,
+    /// SVM + L2-gain by command-filtered backstepping: the desired rudder
+    /// passes a magnitude- and rate-limited filter, and compensating signals
+    /// keep the saturation out of the errors the law and the tuning act on.
+    SvmL2Filtered = 4,
 }
 
 impl Law {
@@ -29,6 +35,7 @@ impl Law {
             1 => Some(Law::SvmL2),
             2 => Some(Law::Pd),
             3 => Some(Law::SvmIdc),
+            4 => Some(Law::SvmL2Filtered),
             _ => None,
         }
     }
@@ -84,7 +91,36 @@ pub struct ControllerParams {
     pub command_limit_enabled: bool,
     /// Output clamp of δ_c (rad).
     pub command_limit: f64,
+    /// Support vectors: false = the two most recent samples x(k−1), x(k−2) of
+    /// x = [e, ė] (eq. 47–48, the paper); true = a fixed 5×5 dictionary over
+    /// x = [r/r_s, ṙ_c/a_s] (centres at 0, ±½, ±1), σ in those normalised units.
+    pub svm_dictionary: bool,
+    /// r_s, yaw-rate scale of the dictionary (rad/s).
+    pub svm_rate_scale: f64,
+    /// a_s, yaw-acceleration scale of the dictionary (rad/s²).
+    pub svm_accel_scale: f64,
+    /// Law 4: magnitude limit M of the command filter (rad), inside the gear's stop.
+    pub filter_rudder_limit: f64,
+    /// Law 4: rate limit R of the command filter (rad/s), inside the gear's rate limit.
+    pub filter_rudder_rate_limit: f64,
+    /// Law 4: natural frequency ω_f of the critically damped command filters (rad/s).
+    pub filter_omega: f64,
+    /// Law 4: share ρ of the filter's rudder limits the yaw-rate command may
+    /// use (its limits follow from the nominal K, T, α, eq. R1–R3).
+    pub filter_margin: f64,
 }
+
+/// Number of support vectors of the dictionary (5 × 5 grid).
+pub const DICTIONARY_SIZE: usize = 25;
+
+/// Grid coordinates of the dictionary along each normalised axis.
+const GRID: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
+
+/// Longest internal step of law 4's command filter and compensating signals (s).
+const FILTER_MAX_STEP: f64 = 0.01;
+
+/// Largest number of internal steps one [`CourseController::step`] may take.
+pub const MAX_SUBSTEPS: u64 = 1_000_000;
 
 impl Default for ControllerParams {
     /// The paper's gains, PSO result and nominal model (SPEC §2, §4).
@@ -110,6 +146,13 @@ impl Default for ControllerParams {
             literal_zeta_in_command: false,
             command_limit_enabled: false,
             command_limit: 35.0_f64.to_radians(),
+            svm_dictionary: false,
+            svm_rate_scale: 0.05,
+            svm_accel_scale: 0.005,
+            filter_rudder_limit: 32.0_f64.to_radians(),
+            filter_rudder_rate_limit: 2.0_f64.to_radians(),
+            filter_omega: 10.0,
+            filter_margin: 0.8,
         }
     }
 }
@@ -135,7 +178,42 @@ impl ControllerParams {
         finite("alpha", self.alpha)?;
         positive("T_E", self.t_e)?;
         positive("command_limit", self.command_limit)?;
+        positive("svm_rate_scale", self.svm_rate_scale)?;
+        positive("svm_accel_scale", self.svm_accel_scale)?;
+        positive("filter_rudder_limit", self.filter_rudder_limit)?;
+        positive("filter_rudder_rate_limit", self.filter_rudder_rate_limit)?;
+        positive("filter_omega", self.filter_omega)?;
+        positive("filter_margin", self.filter_margin)?;
+        if self.filter_margin > 1.0 {
+            return Err(format!("parameter filter_margin = {} must be <= 1", self.filter_margin));
+        }
+        if self.alpha < 0.0 && self.law == Law::SvmL2Filtered {
+            return Err(format!("parameter alpha = {} must be >= 0 for law 4", self.alpha));
+        }
         Ok(())
+    }
+
+    /// Limits of law 4's yaw-rate command r_c (eq. R1–R3 with the filter's rudder limits).
+    pub fn yaw_rate_command_limits(&self) -> crate::FilterLimits {
+        crate::reference::ship_limits(
+            self.k,
+            self.t,
+            self.alpha,
+            self.filter_rudder_limit,
+            self.filter_rudder_rate_limit,
+            self.filter_margin,
+        )
+    }
+
+    /// c2 = λ1·T + 1/(4μ1²), the ζ̄ gain of law 4 (eq. C5).
+    fn c2(&self) -> f64 {
+        self.lambda1 * self.t + 1.0 / (4.0 * self.mu1 * self.mu1)
+    }
+
+    /// Internal step of law 4's filter for a sample of `ts`: at most 0.01 s and
+    /// short against the filter (1/ω_f) and the χ2 dynamics (T/c2).
+    fn filter_step_limit(&self) -> f64 {
+        FILTER_MAX_STEP.min(0.1 / self.filter_omega).min(0.1 * self.t / self.c2())
     }
 }
 
@@ -177,8 +255,21 @@ pub struct ControllerOutputs {
     pub xi: f64,
     /// Lyapunov function V1 = ½e² + ½T·ζ² + ½T_E·ξ² (eq. 19).
     pub v1: f64,
-    /// Desired rudder angle δ_d (rad) (eq. 11); under PD the unclamped PD command.
+    /// Desired rudder angle δ_d (rad) (eq. 11); under PD the unclamped PD
+    /// command; under law 4 the unconstrained δ⁰ (eq. C5) fed to the filter.
     pub delta_d: f64,
+    /// Σα'·k, the SVM term of the heading channel (rad/s²·s, in K·δ units).
+    pub svm_term_alpha: f64,
+    /// Σβ'·k, the SVM term of the servo channel (rad).
+    pub svm_term_beta: f64,
+    /// Law 4: filtered desired rudder δ_f (rad); otherwise δ_d.
+    pub delta_filtered: f64,
+    /// Law 4: compensating signal χ1 (rad) (eq. C7); otherwise 0.
+    pub chi1: f64,
+    /// Law 4: compensating signal χ2 (rad/s) (eq. C7); otherwise 0.
+    pub chi2: f64,
+    /// Law 4: filtered yaw-rate command r_c (rad/s) (eq. C1); otherwise r_d + λe.
+    pub yaw_rate_command: f64,
 }
 
 /// The sampled course controller: parameters and the tuning state.
@@ -186,14 +277,19 @@ pub struct ControllerOutputs {
 pub struct CourseController {
     /// Gains, SVM parameters and nominal model.
     pub params: ControllerParams,
-    /// H1' = [α'_1, α'_2] (eq. 32), starts at 0.
-    pub h1: [f64; 2],
-    /// H2' = [β'_1, β'_2] (eq. 32), starts at 0.
-    pub h2: [f64; 2],
+    /// H1' = [α'_1, α'_2, …] (eq. 32), starts at 0; the paper uses the first two.
+    pub h1: [f64; DICTIONARY_SIZE],
+    /// H2' = [β'_1, β'_2, …] (eq. 32), starts at 0; the paper uses the first two.
+    pub h2: [f64; DICTIONARY_SIZE],
     /// Support vectors [x_1, x_2] = [x(k−1), x(k−2)] for the next sample (eq. 48), x = [e, ė].
     pub history: [[f64; 2]; 2],
-    /// Whether a sample has been taken; before it both support vectors are the current input.
+    /// Whether a sample has been taken; before it both support vectors are the
+    /// current input and law 4's filter starts at the measured rudder.
     pub started: bool,
+    /// Law 4: command filter states [δ_f, δ_f', r_c, r_c'] (rad, rad/s, rad/s, rad/s²).
+    pub filter: [f64; 4],
+    /// Law 4: compensating signals [χ1, χ2] (rad, rad/s).
+    pub chi: [f64; 2],
 }
 
 /// Everything one evaluation of the law produces, including what the tuning needs.
@@ -201,7 +297,14 @@ pub struct CourseController {
 struct Evaluation {
     out: ControllerOutputs,
     x: [f64; 2],
-    phi: [f64; 2],
+    phi: [f64; DICTIONARY_SIZE],
+    /// The error H1' learns from: ζ, or ζ̄ = ζ − χ2 under law 4.
+    err1: f64,
+    /// Law 4: the filter and χ state used at this sample.
+    filter: [f64; 4],
+    chi: [f64; 2],
+    /// Law 4: the unfiltered yaw-rate command r_c⁰ = r_d + λe.
+    r_c0: f64,
 }
 
 /// Gaussian kernel k(a, b) = exp(−‖a − b‖² / (2σ²)) (eq. 46).
@@ -214,7 +317,38 @@ pub fn kernel(a: [f64; 2], b: [f64; 2], sigma: f64) -> f64 {
 impl CourseController {
     /// A controller with zero Lagrangian factors and no history.
     pub fn new(params: ControllerParams) -> Self {
-        Self { params, h1: [0.0; 2], h2: [0.0; 2], history: [[0.0; 2]; 2], started: false }
+        Self {
+            params,
+            h1: [0.0; DICTIONARY_SIZE],
+            h2: [0.0; DICTIONARY_SIZE],
+            history: [[0.0; 2]; 2],
+            started: false,
+            filter: [0.0; 4],
+            chi: [0.0; 2],
+        }
+    }
+
+    /// Number of support vectors in use.
+    fn support_count(&self) -> usize {
+        if self.params.svm_dictionary { DICTIONARY_SIZE } else { 2 }
+    }
+
+    /// Kernel values φ_i: against x(k−1), x(k−2) of x = [e, ė] (paper), or
+    /// against the dictionary's centres of x = [r/r_s, ṙ_c/a_s].
+    fn kernels(&self, x_paper: [f64; 2], r: f64, r_c_dot: f64) -> [f64; DICTIONARY_SIZE] {
+        let p = &self.params;
+        let mut phi = [0.0; DICTIONARY_SIZE];
+        if p.svm_dictionary {
+            let x = [r / p.svm_rate_scale, r_c_dot / p.svm_accel_scale];
+            for (i, v) in phi.iter_mut().enumerate() {
+                *v = kernel([GRID[i / 5], GRID[i % 5]], x, p.sigma);
+            }
+        } else {
+            let [x1, x2] = if self.started { self.history } else { [x_paper, x_paper] };
+            phi[0] = kernel(x1, x_paper, p.sigma);
+            phi[1] = kernel(x2, x_paper, p.sigma);
+        }
+        phi
     }
 
     /// Whether the SVM terms and their tuning are active for the chosen law.
@@ -228,18 +362,41 @@ impl CourseController {
         let (r, delta) = (inp.yaw_rate, inp.rudder_angle);
         let e = psi_d - inp.heading; // (12)
         let e_dot = r_d - r;
-        let zeta = e_dot + p.lambda * e; // (14)
         let f = 1.0 + p.alpha * r * r; // f(ψ, ψ') of (11)
+        let law4 = p.law == Law::SvmL2Filtered;
+        // (C1) unfiltered yaw-rate command r_d + λe; law 4 bounds the feedback
+        // part smoothly, r_d + r_max·tanh(λe/r_max), so a large course error
+        // asks for a turn the ship can make instead of winding up χ1.
+        let r_c0 = if law4 {
+            let r_max = p.yaw_rate_command_limits().max_yaw_rate;
+            r_d + r_max * (p.lambda * e / r_max).tanh()
+        } else {
+            r_d + p.lambda * e
+        };
+        // Law 4's filters start at the measured rudder and yaw rate, χ at 0.
+        let (filter, chi) = if self.started {
+            (self.filter, self.chi)
+        } else {
+            ([clamp(delta, -p.filter_rudder_limit, p.filter_rudder_limit), 0.0, r, 0.0], [0.0; 2])
+        };
+        // (14) ζ = ė + λe = r_c⁰ − r; law 4: ζ = r_c − r with the filtered r_c (C3).
+        let (zeta, r_c_dot) =
+            if law4 { (filter[2] - r, filter[3]) } else { (e_dot + p.lambda * e, a_d + p.lambda * e_dot) };
 
-        // (47), (48): x = [e, ė]; support vectors x(k−1), x(k−2).
+        // (47), (48): x = [e, ė]; support vectors x(k−1), x(k−2), or the dictionary.
         let x = [e, e_dot];
-        let [x1, x2] = if self.started { self.history } else { [x, x] };
-        let phi = [kernel(x1, x, p.sigma), kernel(x2, x, p.sigma)];
+        let phi = self.kernels(x, r, r_c_dot);
+        let n = self.support_count();
         let (sum_alpha, sum_beta) = if self.svm_active() {
-            (self.h1[0] * phi[0] + self.h1[1] * phi[1], self.h2[0] * phi[0] + self.h2[1] * phi[1])
+            let a: f64 = self.h1[..n].iter().zip(&phi[..n]).map(|(h, k)| h * k).sum();
+            let b: f64 = self.h2[..n].iter().zip(&phi[..n]).map(|(h, k)| h * k).sum();
+            (a, b)
         } else {
             (0.0, 0.0)
         };
+
+        let (mut err1, mut v1_errors) = (zeta, (e, zeta));
+        let (mut delta_filtered, mut chi_out) = (0.0, [0.0; 2]);
 
         let (delta_d, xi, delta_c) = match p.law {
             Law::SvmL2 => {
@@ -276,12 +433,34 @@ impl CourseController {
                 let delta_c = delta_d + p.k * zeta - servo_err + sum_beta + p.lambda2 * p.t_e * servo_err;
                 (delta_d, xi, delta_c)
             }
+            Law::SvmL2Filtered => {
+                // (C4) compensated errors ē = e − χ1, ζ̄ = ζ − χ2.
+                let e_bar = e - chi[0];
+                let zeta_bar = zeta - chi[1];
+                // (C5) K·δ⁰ = T·ṙ_c + H(r) + Σα'k + c2·ζ + ē, H(r) = r + α·r³.
+                let h_r = r + p.alpha * r * r * r;
+                let delta_0 = (p.t * r_c_dot + h_r + sum_alpha + p.c2() * zeta + e_bar) / p.k;
+                // (C9) δ_c = δ + T_E·δ_f' + λ2·T_E·ξ + K·ζ̄ + Σβ'k, ξ = δ_f − δ.
+                let xi = filter[0] - delta;
+                let delta_c = delta + p.t_e * filter[1] + p.lambda2 * p.t_e * xi + p.k * zeta_bar + sum_beta;
+                err1 = zeta_bar;
+                v1_errors = (e_bar, zeta_bar);
+                delta_filtered = filter[0];
+                chi_out = chi;
+                (delta_0, xi, delta_c)
+            }
         };
+        if p.law != Law::SvmL2Filtered {
+            delta_filtered = delta_d;
+        }
 
         let rudder_command =
             if p.command_limit_enabled { clamp(delta_c, -p.command_limit, p.command_limit) } else { delta_c };
-        let (h1, h2) = if p.law == Law::Pd { ([0.0; 2], [0.0; 2]) } else { (self.h1, self.h2) };
-        let v1 = 0.5 * e * e + 0.5 * p.t * zeta * zeta + 0.5 * p.t_e * xi * xi; // (19)
+        let (h1, h2) =
+            if p.law == Law::Pd { ([0.0; 2], [0.0; 2]) } else { ([self.h1[0], self.h1[1]], [self.h2[0], self.h2[1]]) };
+        // (19); law 4: the same with the compensated errors (C10).
+        let (ve, vz) = v1_errors;
+        let v1 = 0.5 * ve * ve + 0.5 * p.t * vz * vz + 0.5 * p.t_e * xi * xi;
         Evaluation {
             out: ControllerOutputs {
                 rudder_command,
@@ -294,10 +473,50 @@ impl CourseController {
                 xi,
                 v1,
                 delta_d,
+                svm_term_alpha: sum_alpha,
+                svm_term_beta: sum_beta,
+                delta_filtered,
+                chi1: chi_out[0],
+                chi2: chi_out[1],
+                yaw_rate_command: if law4 { filter[2] } else { r_c0 },
             },
             x,
             phi,
+            err1,
+            filter,
+            chi,
+            r_c0,
         }
+    }
+
+    /// Law 4 between samples: the two command filters (C6) driven by the held
+    /// r_c⁰ and δ⁰, and the compensating signals (C7), forward Euler in sub-steps.
+    fn advance_filter(&self, ev: &Evaluation, ts: f64) -> ([f64; 4], [f64; 2]) {
+        let p = &self.params;
+        let (m, rate, w) = (p.filter_rudder_limit, p.filter_rudder_rate_limit, p.filter_omega);
+        let lim = p.yaw_rate_command_limits();
+        let delta_target = clamp(ev.out.delta_d, -m, m);
+        let r_target = clamp(ev.r_c0, -lim.max_yaw_rate, lim.max_yaw_rate);
+        let n = crate::substep_count(ts, p.filter_step_limit());
+        let hs = ts / n as f64;
+        let c2 = p.c2();
+        let ([mut q1, mut q2, mut rc, mut rc_dot], [mut chi1, mut chi2]) = (ev.filter, ev.chi);
+        for _ in 0..n {
+            // (C6) critically damped, rate- and magnitude-limited:
+            // q' = q_dot, q_dot' = 2ω(S_R(½ω(S_M(q⁰) − q)) − q_dot).
+            let q2_target = clamp(0.5 * w * (delta_target - q1), -rate, rate);
+            let rc_dot_target = clamp(0.5 * w * (r_target - rc), -lim.max_yaw_accel, lim.max_yaw_accel);
+            // (C7) T·χ2' = −c2·χ2 − K(δ_f − δ⁰), χ1' = −λ·χ1 + χ2 − (r_c − r_c⁰).
+            let chi2_dot = (-c2 * chi2 - p.k * (q1 - ev.out.delta_d)) / p.t;
+            let chi1_dot = -p.lambda * chi1 + chi2 - (rc - ev.r_c0);
+            q1 = clamp(q1 + hs * q2, -m, m);
+            q2 += hs * 2.0 * w * (q2_target - q2);
+            rc = clamp(rc + hs * rc_dot, -lim.max_yaw_rate, lim.max_yaw_rate);
+            rc_dot += hs * 2.0 * w * (rc_dot_target - rc_dot);
+            chi1 += hs * chi1_dot;
+            chi2 += hs * chi2_dot;
+        }
+        ([q1, q2, rc, rc_dot], [chi1, chi2])
     }
 
     /// δ_c(t_k) and the monitoring signals from the inputs at t_k and the
@@ -318,6 +537,10 @@ impl CourseController {
         if !ts.is_finite() || ts <= 0.0 {
             return Err(format!("sample time ts = {ts} must be finite and > 0"));
         }
+        if self.params.law == Law::SvmL2Filtered {
+            crate::check_substeps(ts, self.params.filter_step_limit(), MAX_SUBSTEPS)
+                .map_err(|e| format!("law 4 command filter: {e}"))?;
+        }
         for (name, v) in [
             ("heading_desired", inp.heading_desired),
             ("yaw_rate_desired", inp.yaw_rate_desired),
@@ -334,12 +557,14 @@ impl CourseController {
         let p = &self.params;
         let (mut h1, mut h2) = (self.h1, self.h2);
         if self.svm_active() {
-            let (zeta, xi) = (ev.out.zeta, ev.out.xi);
+            // Law 4 learns from ζ̄, so that a saturated rudder winds up neither
+            // the command nor the weights.
+            let (zeta, xi) = (ev.err1, ev.out.xi);
             // H2' learns from ξ (the error its u2 term acts on, as in (32));
             // the printed variant keeps the paper's ζ throughout.
-            let err2 = if p.literal_zeta_in_command { zeta } else { xi };
+            let err2 = if p.literal_zeta_in_command && p.law != Law::SvmL2Filtered { zeta } else { xi };
             let norm = (zeta * zeta + xi * xi).sqrt(); // ‖[ζ, ξ]‖, eq. (34)
-            for i in 0..2 {
+            for i in 0..self.support_count() {
                 // (33) H1' ← H1' + Ts(ε1·φ·ζ − ε2·|ζ|·H1').
                 h1[i] += ts * (p.eps1 * ev.phi[i] * zeta - p.eps2 * zeta.abs() * h1[i]);
                 // (33) H2' ← H2' + Ts(ε1·φ·ξ − ε2·‖[ζ, ξ]‖·H2').
@@ -347,7 +572,10 @@ impl CourseController {
             }
         }
         let history = if self.started { [ev.x, self.history[0]] } else { [ev.x, ev.x] };
-        let all_finite = h1.iter().chain(&h2).chain(history.iter().flatten()).all(|v| v.is_finite());
+        let (filter, chi) =
+            if p.law == Law::SvmL2Filtered { self.advance_filter(&ev, ts) } else { (ev.filter, ev.chi) };
+        let all_finite =
+            h1.iter().chain(&h2).chain(history.iter().flatten()).chain(&filter).chain(&chi).all(|v| v.is_finite());
         if !all_finite {
             return Err(format!(
                 "controller state became non-finite (alpha' = {h1:?}, beta' = {h2:?}, x = {:?})",
@@ -357,6 +585,8 @@ impl CourseController {
         self.h1 = h1;
         self.h2 = h2;
         self.history = history;
+        self.filter = filter;
+        self.chi = chi;
         self.started = true;
         Ok(())
     }
@@ -365,11 +595,17 @@ impl CourseController {
     /// after deserialising a saved state).
     pub fn validate_state(&self) -> Result<(), String> {
         self.params.validate()?;
+        if let Some(i) = self.h1.iter().chain(&self.h2).position(|v| !v.is_finite()) {
+            let (which, j) = if i < DICTIONARY_SIZE { ("alpha", i) } else { ("beta", i - DICTIONARY_SIZE) };
+            return Err(format!("state {which}{} is not finite", j + 1));
+        }
         let named = [
-            ("alpha1", self.h1[0]),
-            ("alpha2", self.h1[1]),
-            ("beta1", self.h2[0]),
-            ("beta2", self.h2[1]),
+            ("filter delta_f", self.filter[0]),
+            ("filter delta_f'", self.filter[1]),
+            ("filter r_c", self.filter[2]),
+            ("filter r_c'", self.filter[3]),
+            ("chi1", self.chi[0]),
+            ("chi2", self.chi[1]),
             ("history x(k-1) e", self.history[0][0]),
             ("history x(k-1) e_dot", self.history[0][1]),
             ("history x(k-2) e", self.history[1][0]),
@@ -401,7 +637,8 @@ mod tests {
             assert_eq!(Law::from_i32(l.as_i32()), Some(l));
         }
         assert_eq!(Law::from_i32(0), None);
-        assert_eq!(Law::from_i32(4), None);
+        assert_eq!(Law::from_i32(4), Some(Law::SvmL2Filtered));
+        assert_eq!(Law::from_i32(5), None);
         assert_eq!(Law::SvmIdc.as_i32(), 3);
     }
 
@@ -494,7 +731,7 @@ mod tests {
         for k in 0..10 {
             c.step(&inputs(0.1 * k as f64, 0.01), 0.01).unwrap();
         }
-        assert_eq!((c.h1, c.h2), ([0.0; 2], [0.0; 2]));
+        assert_eq!((c.h1, c.h2), ([0.0; DICTIONARY_SIZE], [0.0; DICTIONARY_SIZE]));
         let mut on = CourseController::new(ControllerParams::default());
         for k in 0..10 {
             on.step(&inputs(0.1 * k as f64, 0.01), 0.01).unwrap();
@@ -560,5 +797,88 @@ mod tests {
         assert!(c.validate_state().is_ok());
         c.h2[1] = f64::NAN;
         assert!(c.validate_state().unwrap_err().contains("beta2"));
+    }
+
+    fn law4() -> ControllerParams {
+        ControllerParams { law: Law::SvmL2Filtered, lambda1: 0.3, mu1: 2.0, ..Default::default() }
+    }
+
+    #[test]
+    fn law4_first_sample_starts_the_filters_at_the_measurements() {
+        let p = law4();
+        let c = CourseController::new(p.clone());
+        let inp = ControllerInputs { rudder_angle: 0.05, yaw_rate: 0.01, ..inputs(0.3, 0.0) };
+        let o = c.outputs(&inp);
+        // δ_f = δ, δ_f' = 0, χ = 0, r_c = r: (C9) reduces to δ + K·ζ with ζ = r_c − r = 0.
+        assert_eq!((o.delta_filtered, o.chi1, o.chi2, o.yaw_rate_command), (0.05, 0.0, 0.0, 0.01));
+        assert_eq!(o.zeta, 0.0);
+        assert!((o.rudder_command - 0.05).abs() < 1e-15);
+        // (C5) with ṙ_c = 0, ζ = 0, ē = e.
+        let h = 0.01 + p.alpha * 1e-6;
+        assert!((o.delta_d - (h + 0.3) / p.k).abs() < 1e-15);
+    }
+
+    #[test]
+    fn law4_filters_respect_their_limits_on_a_large_step() {
+        let p = law4();
+        let lim = p.yaw_rate_command_limits();
+        let mut c = CourseController::new(p.clone());
+        // A 90° error held for 200 samples of 0.1 s: the rudder target saturates.
+        let inp = inputs(90.0_f64.to_radians(), 0.0);
+        let mut prev = c.outputs(&inp).delta_filtered;
+        let mut clipped = false;
+        for _ in 0..200 {
+            c.step(&inp, 0.1).unwrap();
+            let o = c.outputs(&inp);
+            assert!(o.delta_filtered.abs() <= p.filter_rudder_limit);
+            assert!((o.delta_filtered - prev).abs() <= p.filter_rudder_rate_limit * 0.1 * (1.0 + 1e-12));
+            assert!(c.filter[1].abs() <= p.filter_rudder_rate_limit * (1.0 + 1e-12));
+            assert!(o.yaw_rate_command.abs() <= lim.max_yaw_rate);
+            assert!(c.filter[3].abs() <= lim.max_yaw_accel * (1.0 + 1e-12));
+            clipped |= o.delta_d.abs() > p.filter_rudder_limit;
+            prev = o.delta_filtered;
+        }
+        assert!(clipped, "the unconstrained δ⁰ must have exceeded the limit");
+        assert!(c.filter[0] < 0.0, "K < 0: a positive error needs negative rudder");
+        assert!(c.chi.iter().all(|v| v.is_finite() && *v != 0.0));
+        assert!(c.validate_state().is_ok());
+    }
+
+    #[test]
+    fn law4_lyapunov_function_decreases_on_the_nominal_ship_despite_saturation() {
+        // The ship is the controller's nominal model (c_r = 0), SVM off: (C11)
+        // says V of (C10) never grows, whatever the filters clip.
+        use crate::nomoto::{NomotoParams, NomotoShip};
+        let p = ControllerParams { svm_enabled: false, ..law4() };
+        let ship_p = NomotoParams { c_r: 0.0, disturbance_amplitude: 0.0, ..NomotoParams::PAPER };
+        let mut ship = NomotoShip::new(ship_p, 0.0, 0.0, 0.0);
+        let mut c = CourseController::new(p);
+        let h = 0.01;
+        let mut v_prev = f64::INFINITY;
+        let mut worst: f64 = 0.0;
+        let mut saturated = 0;
+        for k in 0..20_000 {
+            let inp = ControllerInputs {
+                heading_desired: 60.0_f64.to_radians(),
+                heading: ship.heading,
+                yaw_rate: ship.yaw_rate,
+                rudder_angle: ship.rudder_angle,
+                ..Default::default()
+            };
+            let o = c.outputs(&inp);
+            if k > 0 {
+                worst = worst.max(o.v1 - v_prev);
+            }
+            if o.delta_d.abs() > c.params.filter_rudder_limit {
+                saturated += 1;
+            }
+            v_prev = o.v1;
+            c.step(&inp, h).unwrap();
+            ship.step(k as f64 * h, h, o.rudder_command, 0.0).unwrap();
+        }
+        println!("largest one-sample growth of V: {worst:e}; {saturated} saturated samples");
+        assert!(saturated > 100, "the test must exercise the saturation");
+        assert!(worst < 1e-6, "V grew by {worst}");
+        assert!((ship.heading - 60.0_f64.to_radians()).abs() < 1e-3);
     }
 }

@@ -23,11 +23,13 @@ pub mod mariner;
 pub mod nomoto;
 pub mod reference;
 
-pub use closed_loop::{Metrics, MetricsAccumulator, Sample, Scenario, simulate, simulate_collect};
+pub use closed_loop::{
+    Metrics, MetricsAccumulator, Plant, Sample, Scenario, simulate, simulate_collect, simulate_plant,
+};
 pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
 pub use mariner::{MarinerParams, MarinerShip};
 pub use nomoto::{NomotoParams, NomotoShip};
-pub use reference::{HeadingReference, ReferenceMode, ReferenceParams};
+pub use reference::{FilterLimits, HeadingReference, ReferenceMode, ReferenceParams};
 
 /// Number of equal sub-steps of at most `max_step` that cover `h` exactly.
 ///

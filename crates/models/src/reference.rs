@@ -24,7 +24,7 @@
 //!
 //! Headings are not wrapped: a setpoint of 370° is a turn through 370°.
 
-use crate::{clamp, finite, positive, substep_count};
+use crate::{clamp, finite, non_negative, positive, substep_count};
 use serde::{Deserialize, Serialize};
 
 /// Longest internal RK4 sub-step of the reference filter (s).
@@ -48,6 +48,10 @@ pub enum ReferenceMode {
     Harmonic = 1,
     /// `heading_setpoint` through the third-order, rate- and acceleration-limited filter.
     Setpoint = 2,
+    /// As [`ReferenceMode::Setpoint`], with the rate, acceleration and jerk
+    /// limits derived from the steering gear and the ship's K, T, α
+    /// ([`ReferenceParams::limits`]) instead of `max_yaw_rate`, `max_yaw_accel`.
+    ShipLimited = 3,
 }
 
 impl ReferenceMode {
@@ -56,6 +60,7 @@ impl ReferenceMode {
         match v {
             1 => Some(ReferenceMode::Harmonic),
             2 => Some(ReferenceMode::Setpoint),
+            3 => Some(ReferenceMode::ShipLimited),
             _ => None,
         }
     }
@@ -87,6 +92,74 @@ pub struct ReferenceParams {
     pub max_yaw_accel: f64,
     /// Filter start heading ψ_d(0) (rad) (r_d(0) = a_d(0) = 0).
     pub heading_start: f64,
+    /// Mode 3: the ship's rudder gain K (1/s); only |K| matters.
+    pub ship_k: f64,
+    /// Mode 3: the ship's time constant T (s).
+    pub ship_t: f64,
+    /// Mode 3: the ship's cubic coefficient α (s²/rad²) of H(r) = r + α·r³, ≥ 0.
+    pub ship_alpha: f64,
+    /// Mode 3: rudder angle limit δ_max of the steering gear (rad).
+    pub rudder_limit: f64,
+    /// Mode 3: rudder rate limit δ'_max of the steering gear (rad/s).
+    pub rudder_rate_limit: f64,
+    /// Mode 3: share ρ ∈ (0, 1] of δ_max and δ'_max the reference may use;
+    /// the rest is left to the feedback.
+    pub rudder_margin: f64,
+}
+
+/// The limits the setpoint filter enforces: |r_d| ≤ r_max, |a_d| ≤ a_max and
+/// |ψ_d'''| ≤ j_max away from the rate band's knee.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FilterLimits {
+    /// r_max (rad/s).
+    pub max_yaw_rate: f64,
+    /// a_max (rad/s²).
+    pub max_yaw_accel: f64,
+    /// j_max (rad/s³); infinite in mode 2.
+    pub max_yaw_jerk: f64,
+}
+
+impl FilterLimits {
+    /// Gain k_b (1/s) of the band that fades the acceleration near ±r_max.
+    fn band_gain(&self) -> f64 {
+        (BAND_FACTOR * self.max_yaw_accel / self.max_yaw_rate).min(BAND_GAIN_MAX)
+    }
+
+    /// Applied acceleration: the internal one clamped into the band allowed at rate `r`.
+    fn applied_accel(&self, r: f64, a: f64) -> f64 {
+        let kb = self.band_gain();
+        let hi = self.max_yaw_accel.min(kb * (self.max_yaw_rate - r).max(0.0));
+        let lo = (-self.max_yaw_accel).max(-kb * (self.max_yaw_rate + r).max(0.0));
+        clamp(a, lo, hi)
+    }
+}
+
+/// Rate, acceleration and jerk limits of a turn that needs at most ρ·δ_max of
+/// rudder and ρ·δ'_max of rudder rate on the nominal ship T·r' + r + α·r³ = K·δ
+/// (eq. R1–R3 of [`ReferenceParams::limits`]). Shared by the reference's mode 3
+/// and law 4's yaw-rate command filter.
+pub fn ship_limits(k: f64, t: f64, alpha: f64, rudder_limit: f64, rudder_rate_limit: f64, rho: f64) -> FilterLimits {
+    let k = k.abs();
+    let r_max = solve_cubic_rate(alpha, 0.5 * rho * k * rudder_limit);
+    let slope = 1.0 + 3.0 * alpha * r_max * r_max; // H'(r_max)
+    let rate_budget = rho * k * rudder_rate_limit; // |K|·ρ·δ'_max
+    let a_max = (0.5 * rho * k * rudder_limit / t).min(0.5 * rate_budget / slope);
+    let j_max = (rate_budget - slope * a_max) / t;
+    FilterLimits { max_yaw_rate: r_max, max_yaw_accel: a_max, max_yaw_jerk: j_max }
+}
+
+/// The r ≥ 0 with r + α·r³ = c for c ≥ 0, α ≥ 0: Newton from r = c, which lies
+/// right of the root of the convex H, so the iterates fall monotonically.
+fn solve_cubic_rate(alpha: f64, c: f64) -> f64 {
+    let mut r = c;
+    for _ in 0..100 {
+        let next = r - (r + alpha * r * r * r - c) / (1.0 + 3.0 * alpha * r * r);
+        if next.partial_cmp(&r) != Some(std::cmp::Ordering::Less) {
+            break;
+        }
+        r = next;
+    }
+    r
 }
 
 impl Default for ReferenceParams {
@@ -107,6 +180,12 @@ impl Default for ReferenceParams {
             max_yaw_rate: 1.0_f64.to_radians(),
             max_yaw_accel: 0.2_f64.to_radians(),
             heading_start: 0.0,
+            ship_k: -0.95,
+            ship_t: 10.31,
+            ship_alpha: 81.75,
+            rudder_limit: 35.0_f64.to_radians(),
+            rudder_rate_limit: 2.3_f64.to_radians(),
+            rudder_margin: 0.5,
         }
     }
 }
@@ -122,29 +201,58 @@ impl ReferenceParams {
         positive("max_yaw_rate", self.max_yaw_rate)?;
         positive("max_yaw_accel", self.max_yaw_accel)?;
         finite("heading_start", self.heading_start)?;
+        finite("ship_K", self.ship_k)?;
+        if self.ship_k == 0.0 {
+            return Err("parameter ship_K = 0 must be nonzero (no rudder, no turn)".into());
+        }
+        positive("ship_T", self.ship_t)?;
+        non_negative("ship_alpha", self.ship_alpha)?;
+        positive("rudder_limit", self.rudder_limit)?;
+        positive("rudder_rate_limit", self.rudder_rate_limit)?;
+        positive("rudder_margin", self.rudder_margin)?;
+        if self.rudder_margin > 1.0 {
+            return Err(format!("parameter rudder_margin = {} must be <= 1", self.rudder_margin));
+        }
         Ok(())
     }
 
-    /// Gain k_b (1/s) of the band that fades the acceleration near ±r_max.
-    fn band_gain(&self) -> f64 {
-        (BAND_FACTOR * self.max_yaw_accel / self.max_yaw_rate).min(BAND_GAIN_MAX)
-    }
-
-    /// Applied acceleration: the internal one clamped into the band allowed at rate `r`.
-    fn applied_accel(&self, r: f64, a: f64) -> f64 {
-        let kb = self.band_gain();
-        let hi = self.max_yaw_accel.min(kb * (self.max_yaw_rate - r).max(0.0));
-        let lo = (-self.max_yaw_accel).max(-kb * (self.max_yaw_rate + r).max(0.0));
-        clamp(a, lo, hi)
+    /// The limits in force. Modes 1 and 2: `max_yaw_rate`, `max_yaw_accel`,
+    /// no jerk limit. Mode 3 derives them from the nominal ship
+    /// T·r' + H(r) = K·δ, H(r) = r + α·r³, so that the rudder the reference
+    /// itself needs, δ_ref = (T·a_d + H(r_d))/K, stays within ρ·δ_max and its
+    /// rate δ'_ref = (T·j + H'(r_d)·a_d)/K within ρ·δ'_max:
+    ///
+    /// ```text
+    /// H(r_max) = ½ρ|K|δ_max                      (R1) steady turn: half of ρ·δ_max
+    /// a_max    = ½ρ|K|δ_max / T                  (R2) acceleration: the other half
+    /// a_max   ← min(a_max, ½ρ|K|δ'_max / H'(r_max))
+    /// j_max    = (ρ|K|δ'_max − H'(r_max)·a_max) / T  (R3) rudder rate
+    /// ```
+    pub fn limits(&self) -> FilterLimits {
+        if self.mode != ReferenceMode::ShipLimited {
+            return FilterLimits {
+                max_yaw_rate: self.max_yaw_rate,
+                max_yaw_accel: self.max_yaw_accel,
+                max_yaw_jerk: f64::INFINITY,
+            };
+        }
+        ship_limits(
+            self.ship_k,
+            self.ship_t,
+            self.ship_alpha,
+            self.rudder_limit,
+            self.rudder_rate_limit,
+            self.rudder_margin,
+        )
     }
 
     /// Filter right-hand side for the state `[ψ_d, r_d, a]` and setpoint ψ_r.
-    fn filter_rhs(&self, x: [f64; 3], psi_r: f64) -> [f64; 3] {
+    fn filter_rhs(&self, lim: &FilterLimits, x: [f64; 3], psi_r: f64) -> [f64; 3] {
         let w = self.omega_n;
         let c = 2.0 * self.zeta_n + 1.0;
-        let a = self.applied_accel(x[1], x[2]);
+        let a = lim.applied_accel(x[1], x[2]);
         let jerk = w * w * w * (psi_r - x[0]) - c * w * w * x[1] - c * w * a;
-        [x[1], a, jerk]
+        [x[1], a, clamp(jerk, -lim.max_yaw_jerk, lim.max_yaw_jerk)]
     }
 }
 
@@ -159,13 +267,16 @@ pub struct HeadingReference {
     pub yaw_rate: f64,
     /// Filter's internal acceleration state (rad/s²) before the band clamp (setpoint mode).
     pub yaw_accel: f64,
+    /// `params.limits()`, computed once.
+    pub limits: FilterLimits,
 }
 
 impl HeadingReference {
     /// A reference at rest at `heading_start`.
     pub fn new(params: ReferenceParams) -> Self {
         let heading = params.heading_start;
-        Self { params, heading, yaw_rate: 0.0, yaw_accel: 0.0 }
+        let limits = params.limits();
+        Self { params, heading, yaw_rate: 0.0, yaw_accel: 0.0, limits }
     }
 
     /// (ψ_d, r_d, a_d) at time `t`, the reference's current time. Harmonic
@@ -179,7 +290,9 @@ impl HeadingReference {
                 let (s, c) = (w * t).sin_cos();
                 (p.offset + p.amplitude * s, p.amplitude * w * c, -p.amplitude * w * w * s)
             }
-            ReferenceMode::Setpoint => (self.heading, self.yaw_rate, p.applied_accel(self.yaw_rate, self.yaw_accel)),
+            ReferenceMode::Setpoint | ReferenceMode::ShipLimited => {
+                (self.heading, self.yaw_rate, self.limits.applied_accel(self.yaw_rate, self.yaw_accel))
+            }
         }
     }
 
@@ -219,21 +332,22 @@ impl HeadingReference {
         }
         let n = substep_count(h, MAX_INTERNAL_STEP);
         let hs = h / n as f64;
+        let lim = &self.limits;
         let mut x = [self.heading, self.yaw_rate, self.yaw_accel];
         let axpy = |x: [f64; 3], s: f64, k: [f64; 3]| [x[0] + s * k[0], x[1] + s * k[1], x[2] + s * k[2]];
         for i in 0..n {
-            let k1 = p.filter_rhs(x, heading_setpoint);
-            let k2 = p.filter_rhs(axpy(x, 0.5 * hs, k1), heading_setpoint);
-            let k3 = p.filter_rhs(axpy(x, 0.5 * hs, k2), heading_setpoint);
-            let k4 = p.filter_rhs(axpy(x, hs, k3), heading_setpoint);
+            let k1 = p.filter_rhs(lim, x, heading_setpoint);
+            let k2 = p.filter_rhs(lim, axpy(x, 0.5 * hs, k1), heading_setpoint);
+            let k3 = p.filter_rhs(lim, axpy(x, 0.5 * hs, k2), heading_setpoint);
+            let k4 = p.filter_rhs(lim, axpy(x, hs, k3), heading_setpoint);
             for j in 0..3 {
                 x[j] += hs / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
             }
             // Guarantees of the limits: RK4 does not overshoot the band for
             // k_b·h ≤ 0.5, the clamps only remove round-off; the projection
             // of the internal acceleration is the anti-windup.
-            x[1] = clamp(x[1], -p.max_yaw_rate, p.max_yaw_rate);
-            x[2] = p.applied_accel(x[1], x[2]);
+            x[1] = clamp(x[1], -lim.max_yaw_rate, lim.max_yaw_rate);
+            x[2] = lim.applied_accel(x[1], x[2]);
             if !x.iter().all(|v| v.is_finite()) {
                 return Err(format!("reference state became non-finite at t={}", t + (i + 1) as f64 * hs));
             }
@@ -252,8 +366,14 @@ impl HeadingReference {
                 return Err(format!("state {name} = {v} is not finite"));
             }
         }
-        if self.yaw_rate.abs() > p.max_yaw_rate * (1.0 + 1e-12) {
-            return Err(format!("state yaw_rate = {} exceeds max_yaw_rate = {}", self.yaw_rate, p.max_yaw_rate));
+        if self.limits != p.limits() {
+            return Err("state limits do not follow from the parameters".into());
+        }
+        if self.yaw_rate.abs() > self.limits.max_yaw_rate * (1.0 + 1e-12) {
+            return Err(format!(
+                "state yaw_rate = {} exceeds max_yaw_rate = {}",
+                self.yaw_rate, self.limits.max_yaw_rate
+            ));
         }
         Ok(())
     }
@@ -274,7 +394,8 @@ mod tests {
     fn mode_numbers_round_trip() {
         assert_eq!(ReferenceMode::from_i32(1), Some(ReferenceMode::Harmonic));
         assert_eq!(ReferenceMode::from_i32(2), Some(ReferenceMode::Setpoint));
-        assert_eq!(ReferenceMode::from_i32(3), None);
+        assert_eq!(ReferenceMode::from_i32(3), Some(ReferenceMode::ShipLimited));
+        assert_eq!(ReferenceMode::from_i32(4), None);
         assert_eq!(ReferenceMode::Setpoint.as_i32(), 2);
     }
 
@@ -394,5 +515,39 @@ mod tests {
         assert!(r.validate_state().is_ok());
         r.yaw_rate = 1.0;
         assert!(r.validate_state().unwrap_err().contains("yaw_rate"));
+    }
+
+    #[test]
+    fn ship_limited_mode_keeps_the_reference_rudder_within_the_margin() {
+        let p = ReferenceParams { mode: ReferenceMode::ShipLimited, ..Default::default() };
+        let lim = p.limits();
+        let (k, t, a, rho) = (p.ship_k.abs(), p.ship_t, p.ship_alpha, p.rudder_margin);
+        let h = |r: f64| r + a * r * r * r;
+        // (R1)–(R3) hold with equality where they bind.
+        assert!((h(lim.max_yaw_rate) - 0.5 * rho * k * p.rudder_limit).abs() < 1e-15);
+        let slope = 1.0 + 3.0 * a * lim.max_yaw_rate.powi(2);
+        assert!((t * lim.max_yaw_jerk + slope * lim.max_yaw_accel - rho * k * p.rudder_rate_limit).abs() < 1e-15);
+        assert!(lim.max_yaw_jerk > 0.0 && lim.max_yaw_accel <= 0.5 * rho * k * p.rudder_limit / t);
+        // A 90° change: the rudder the reference itself needs stays within ρ·δ_max,
+        // and its rate within ρ·δ'_max except at the rate band's knee.
+        let mut r = HeadingReference::new(p.clone());
+        let dt = 0.01;
+        let (mut worst_d, mut worst_rate, mut prev) = (0.0_f64, 0.0_f64, None::<f64>);
+        for i in 0..20_000 {
+            let (_, rd, ad) = r.outputs(i as f64 * dt);
+            assert!(rd.abs() <= lim.max_yaw_rate && ad.abs() <= lim.max_yaw_accel);
+            let d = (t * ad + h(rd)) / k;
+            worst_d = worst_d.max(d.abs());
+            if let Some(last) = prev {
+                worst_rate = worst_rate.max(((d - last) / dt).abs());
+            }
+            prev = Some(d);
+            r.step(i as f64 * dt, dt, 90.0_f64.to_radians()).unwrap();
+        }
+        let (d_share, rate_share) = (worst_d / p.rudder_limit, worst_rate / p.rudder_rate_limit);
+        println!("reference rudder: {:.3} of δ_max, rate {:.3} of δ'_max", d_share, rate_share);
+        assert!(d_share <= rho * (1.0 + 1e-9));
+        assert!(rate_share <= 1.0, "the knee must stay inside the gear's rate");
+        assert!((r.outputs(200.0).0 - 90.0_f64.to_radians()).abs() < 1e-3);
     }
 }

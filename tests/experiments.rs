@@ -1,0 +1,110 @@
+//! Pins the results of `helmsman experiment` (EXPERIMENTS.json, committed):
+//! recomputes a subset with the project's code, compares it with the stored
+//! figures, and checks the claims the README makes from them.
+
+use helmsman::experiment::{
+    ANGLES, CourseChange, HARD_CASE, MC_VARIANTS, Reference, Results, Ship, Svm, course_change, mc_row, mc_run,
+    mismatches,
+};
+
+fn stored() -> Results {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/EXPERIMENTS.json");
+    let text = std::fs::read_to_string(path).expect("EXPERIMENTS.json (run `helmsman experiment`)");
+    serde_json::from_str(&text).expect("EXPERIMENTS.json parses")
+}
+
+fn close(a: f64, b: f64, what: &str) {
+    let ok = (a == b) || (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+    assert!(ok, "{what}: recomputed {a} vs stored {b}");
+}
+
+fn same_course_change(new: &CourseChange, old: &CourseChange) {
+    let what = format!("{:?} {:?} law {} {}°", new.ship, new.reference, new.law, new.angle_deg);
+    close(new.overshoot_deg, old.overshoot_deg, &format!("{what} overshoot"));
+    close(new.max_rudder_deg, old.max_rudder_deg, &format!("{what} max rudder"));
+    if new.tail_peak_to_peak_deg.is_finite() || old.tail_peak_to_peak_deg.is_finite() {
+        close(new.tail_peak_to_peak_deg, old.tail_peak_to_peak_deg, &format!("{what} tail"));
+    }
+    assert_eq!(new.settle_time_s.is_some(), old.settle_time_s.is_some(), "{what} settled");
+    assert_eq!(new.completed, old.completed, "{what} completed");
+}
+
+#[test]
+fn law4_completes_course_changes_up_to_90_degrees_on_both_ships() {
+    let results = stored();
+    for ship in [Ship::Nomoto, Ship::Mariner] {
+        for angle in ANGLES {
+            let (new, _) = course_change(ship, Reference::Filtered, 4, angle);
+            let old = results
+                .course_changes
+                .iter()
+                .find(|c| c.ship == ship && c.reference == Reference::Filtered && c.law == 4 && c.angle_deg == angle)
+                .expect("stored run");
+            same_course_change(&new, old);
+            println!(
+                "{ship:?} law 4 {angle}°: overshoot {:.3}°, settled at {:?} s, tail p-p {:.4}°",
+                new.overshoot_deg, new.settle_time_s, new.tail_peak_to_peak_deg
+            );
+            assert!(new.completed && new.overshoot_deg < 5.0 && new.tail_peak_to_peak_deg < 0.5);
+        }
+    }
+}
+
+#[test]
+fn the_paper_laws_fail_where_the_report_says() {
+    let results = stored();
+    // Every stored failure of laws 1–3 (and of law 4) is recomputed as a failure.
+    let failures: Vec<&CourseChange> = results.course_changes.iter().filter(|c| !c.completed).collect();
+    assert!(!failures.is_empty());
+    for old in failures.iter().filter(|c| c.angle_deg == 30.0) {
+        let (new, _) = course_change(old.ship, old.reference, old.law, old.angle_deg);
+        same_course_change(&new, old);
+    }
+    // A raw 10° step on the unstable ship already defeats laws 1–3 with this gear.
+    for law in 1..=3 {
+        let (new, _) = course_change(Ship::Nomoto, Reference::Step, law, 10.0);
+        assert!(!new.completed, "law {law} unexpectedly completed a raw 10° step");
+    }
+}
+
+#[test]
+fn svm_dictionary_cuts_the_median_heading_rmse_of_law4() {
+    let results = stored();
+    let cases = mismatches(results.seed, results.mismatches.len());
+    assert_eq!(cases, results.mismatches, "the seeded draws changed");
+    let row = |svm: Svm| {
+        let new = mc_row(4, svm, cases.iter().map(|m| mc_run(4, svm, m)).collect());
+        let old = results.monte_carlo.iter().find(|r| r.law == 4 && r.svm == svm).expect("stored row");
+        close(new.median_deg, old.median_deg, &format!("law 4 {svm:?} median"));
+        close(new.p90_deg, old.p90_deg, &format!("law 4 {svm:?} p90"));
+        new
+    };
+    let (off, on) = (row(Svm::Off), row(Svm::Dictionary));
+    let cut = 1.0 - on.median_deg / off.median_deg;
+    println!(
+        "law 4 median heading RMSE: off {:.4}°, dictionary {:.4}° ({:.1} % cut)",
+        off.median_deg,
+        on.median_deg,
+        100.0 * cut
+    );
+    assert!(cut >= 0.30);
+    assert_eq!(on.failed, 0);
+    assert_eq!(results.monte_carlo.len(), MC_VARIANTS.len());
+}
+
+#[test]
+fn the_landscape_is_no_longer_flat() {
+    let results = stored();
+    let [paper, law4] = &results.landscapes[..] else { panic!("two landscapes") };
+    println!("spread max/min: paper {:.4}, law 4 {:.1}", paper.spread, law4.spread);
+    assert!(paper.spread < 1.01 && law4.spread > 10.0);
+    // Spot-check grid points of the law 4 landscape.
+    for (i, j) in [(0, 0), (3, 4), (6, 8)] {
+        let x = [law4.sigma[i], law4.eps1[j], 0.1];
+        let m = HARD_CASE;
+        let mut s = helmsman::experiment::mc_scenario(4, Svm::Dictionary, &m);
+        (s.controller.sigma, s.controller.eps1, s.controller.eps2) = (x[0], x[1], x[2]);
+        let f = models::simulate(&s, |_| {}).map_or(f64::INFINITY, |m| m.yaw_rate_rmse);
+        close(f, law4.fitness[i][j], &format!("landscape at σ = {}, ε1 = {}", x[0], x[1]));
+    }
+}
