@@ -33,19 +33,22 @@ fn same_course_change(new: &CourseChange, old: &CourseChange) {
 fn law4_completes_course_changes_up_to_90_degrees_on_both_ships() {
     let results = stored();
     for ship in [Ship::Nomoto, Ship::Mariner] {
-        for angle in ANGLES {
-            let (new, _) = course_change(ship, Reference::Filtered, 4, angle);
-            let old = results
-                .course_changes
-                .iter()
-                .find(|c| c.ship == ship && c.reference == Reference::Filtered && c.law == 4 && c.angle_deg == angle)
-                .expect("stored run");
-            same_course_change(&new, old);
-            println!(
-                "{ship:?} law 4 {angle}°: overshoot {:.3}°, settled at {:?} s, tail p-p {:.4}°",
-                new.overshoot_deg, new.settle_time_s, new.tail_peak_to_peak_deg
-            );
-            assert!(new.completed && new.overshoot_deg < 5.0 && new.tail_peak_to_peak_deg < 0.5);
+        // Through the ship-limited reference, and as a raw step of ψ_d.
+        for reference in [Reference::Filtered, Reference::Step] {
+            for angle in ANGLES {
+                let (new, _) = course_change(ship, reference, 4, angle);
+                let old = results
+                    .course_changes
+                    .iter()
+                    .find(|c| c.ship == ship && c.reference == reference && c.law == 4 && c.angle_deg == angle)
+                    .expect("stored run");
+                same_course_change(&new, old);
+                println!(
+                    "{ship:?} {reference:?} law 4 {angle}°: overshoot {:.3}°, settled at {:?} s, tail p-p {:.4}°",
+                    new.overshoot_deg, new.settle_time_s, new.tail_peak_to_peak_deg
+                );
+                assert!(new.completed && new.overshoot_deg < 5.0 && new.tail_peak_to_peak_deg < 0.5);
+            }
         }
     }
 }

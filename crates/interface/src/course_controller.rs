@@ -59,6 +59,7 @@ const FILTER_RUDDER_LIMIT: u32 = 72;
 const FILTER_RUDDER_RATE_LIMIT: u32 = 73;
 const FILTER_OMEGA: u32 = 74;
 const FILTER_MARGIN: u32 = 75;
+const HEADING_WEIGHT: u32 = 76;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const ALL_INPUTS: &[u32] = &[HEADING_DESIRED, YAW_RATE_DESIRED, YAW_ACCEL_DESIRED, HEADING, YAW_RATE, RUDDER_ANGLE];
@@ -96,6 +97,7 @@ const FEEDTHROUGH_AND_PARAMETERS: &[u32] = &[
     FILTER_RUDDER_RATE_LIMIT,
     FILTER_OMEGA,
     FILTER_MARGIN,
+    HEADING_WEIGHT,
 ];
 
 const fn input(name: &'static str, vr: u32, description: &'static str, unit: fmi2::Unit) -> V {
@@ -116,7 +118,7 @@ const fn gain(name: &'static str, vr: u32, description: &'static str, start: f64
     V::real(name, vr, description).tunable().start(start)
 }
 
-static VARIABLES: [V; 50] = [
+static VARIABLES: [V; 51] = [
     V::time(0),
     input("heading_desired", HEADING_DESIRED, "Desired heading ψ_d", units::RAD),
     input("yaw_rate_desired", YAW_RATE_DESIRED, "Desired yaw rate r_d = ψ_d'", units::RAD_PER_S),
@@ -213,6 +215,7 @@ static VARIABLES: [V; 50] = [
     gain("filter_omega", FILTER_OMEGA, "Law 4: natural frequency ω_f of the command filters, > 0", 10.0)
         .unit(units::PER_S),
     gain("filter_margin", FILTER_MARGIN, "Law 4: share ρ ∈ (0, 1] of M, R the yaw-rate command may use", 0.8),
+    gain("heading_weight", HEADING_WEIGHT, "Law 4: weight w > 0 of the heading term of the Lyapunov function (C10)", 0.35),
 ];
 
 /// CourseController as an FMU: the controller, its held inputs, and a cache of
@@ -248,6 +251,7 @@ fn set_param(p: &mut ControllerParams, vr: u32, v: f64) {
         FILTER_RUDDER_RATE_LIMIT => p.filter_rudder_rate_limit = v,
         FILTER_OMEGA => p.filter_omega = v,
         FILTER_MARGIN => p.filter_margin = v,
+        HEADING_WEIGHT => p.heading_weight = v,
         _ => {}
     }
 }
@@ -360,6 +364,7 @@ impl Model for CourseControllerFmu {
             FILTER_RUDDER_RATE_LIMIT => p.filter_rudder_rate_limit,
             FILTER_OMEGA => p.filter_omega,
             FILTER_MARGIN => p.filter_margin,
+            HEADING_WEIGHT => p.heading_weight,
             _ => {
                 let o = self.outputs();
                 match vr {

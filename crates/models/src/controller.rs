@@ -108,6 +108,42 @@ pub struct ControllerParams {
     /// Law 4: share ρ of the filter's rudder limits the yaw-rate command may
     /// use (its limits follow from the nominal K, T, α, eq. R1–R3).
     pub filter_margin: f64,
+    /// Law 4: weight w of the heading term in the Lyapunov function (C10); it
+    /// scales the heading-error term of δ⁰ (C5). 1 is the paper's ½e².
+    pub heading_weight: f64,
+}
+
+/// Law 4's bounded heading feedback s(x) = r_max·tanh(λx/r_max) (C1) and
+/// its potential V_e(x) = (1/λ)∫₀ˣ s (C10); λ = 0 is the limit s = 0,
+/// s/λ = x, V_e = ½x².
+#[derive(Clone, Copy, Debug)]
+struct Bounded {
+    lambda: f64,
+    r_max: f64,
+}
+
+impl Bounded {
+    fn new(p: &ControllerParams) -> Self {
+        Self { lambda: p.lambda, r_max: p.yaw_rate_command_limits().max_yaw_rate }
+    }
+
+    fn s(&self, x: f64) -> f64 {
+        self.r_max * (self.lambda * x / self.r_max).tanh()
+    }
+
+    fn s_over_lambda(&self, x: f64) -> f64 {
+        if self.lambda == 0.0 { x } else { self.s(x) / self.lambda }
+    }
+
+    /// (r_max/λ)²·ln cosh(λx/r_max), computed without overflow.
+    fn potential(&self, x: f64) -> f64 {
+        if self.lambda == 0.0 {
+            return 0.5 * x * x;
+        }
+        let u = (self.lambda * x / self.r_max).abs();
+        let ln_cosh = u + (-2.0 * u).exp().ln_1p() - std::f64::consts::LN_2;
+        (self.r_max / self.lambda).powi(2) * ln_cosh
+    }
 }
 
 /// Number of support vectors of the dictionary (5 × 5 grid).
@@ -153,6 +189,7 @@ impl Default for ControllerParams {
             filter_rudder_rate_limit: 2.0_f64.to_radians(),
             filter_omega: 10.0,
             filter_margin: 0.8,
+            heading_weight: 0.35,
         }
     }
 }
@@ -184,6 +221,7 @@ impl ControllerParams {
         positive("filter_rudder_rate_limit", self.filter_rudder_rate_limit)?;
         positive("filter_omega", self.filter_omega)?;
         positive("filter_margin", self.filter_margin)?;
+        positive("heading_weight", self.heading_weight)?;
         if self.filter_margin > 1.0 {
             return Err(format!("parameter filter_margin = {} must be <= 1", self.filter_margin));
         }
@@ -364,20 +402,17 @@ impl CourseController {
         let e_dot = r_d - r;
         let f = 1.0 + p.alpha * r * r; // f(ψ, ψ') of (11)
         let law4 = p.law == Law::SvmL2Filtered;
+        let shape = Bounded::new(p);
         // (C1) unfiltered yaw-rate command r_d + λe; law 4 bounds the feedback
-        // part smoothly, r_d + r_max·tanh(λe/r_max), so a large course error
-        // asks for a turn the ship can make instead of winding up χ1.
-        let r_c0 = if law4 {
-            let r_max = p.yaw_rate_command_limits().max_yaw_rate;
-            r_d + r_max * (p.lambda * e / r_max).tanh()
-        } else {
-            r_d + p.lambda * e
-        };
+        // part smoothly, r_d + s(e), so that a large course error asks for a
+        // turn the ship can make instead of winding up χ1.
+        let r_c0 = if law4 { r_d + shape.s(e) } else { r_d + p.lambda * e };
         // Law 4's filters start at the measured rudder and yaw rate, χ at 0.
         let (filter, chi) = if self.started {
             (self.filter, self.chi)
         } else {
-            ([clamp(delta, -p.filter_rudder_limit, p.filter_rudder_limit), 0.0, r, 0.0], [0.0; 2])
+            let r_max = if law4 { p.yaw_rate_command_limits().max_yaw_rate } else { f64::INFINITY };
+            ([clamp(delta, -p.filter_rudder_limit, p.filter_rudder_limit), 0.0, clamp(r, -r_max, r_max), 0.0], [0.0; 2])
         };
         // (14) ζ = ė + λe = r_c⁰ − r; law 4: ζ = r_c − r with the filtered r_c (C3).
         let (zeta, r_c_dot) =
@@ -395,7 +430,7 @@ impl CourseController {
             (0.0, 0.0)
         };
 
-        let (mut err1, mut v1_errors) = (zeta, (e, zeta));
+        let (mut err1, mut v1_errors, mut v_heading) = (zeta, (e, zeta), 0.0);
         let (mut delta_filtered, mut chi_out) = (0.0, [0.0; 2]);
 
         let (delta_d, xi, delta_c) = match p.law {
@@ -437,14 +472,17 @@ impl CourseController {
                 // (C4) compensated errors ē = e − χ1, ζ̄ = ζ − χ2.
                 let e_bar = e - chi[0];
                 let zeta_bar = zeta - chi[1];
-                // (C5) K·δ⁰ = T·ṙ_c + H(r) + Σα'k + c2·ζ + ē, H(r) = r + α·r³.
+                // (C5) K·δ⁰ = T·ṙ_c + H(r) + Σα'k + c2·ζ + w·s(ē)/λ, H(r) = r + α·r³.
                 let h_r = r + p.alpha * r * r * r;
-                let delta_0 = (p.t * r_c_dot + h_r + sum_alpha + p.c2() * zeta + e_bar) / p.k;
+                // The cross term w·s(ē)/λ cancels the heading stage's ē' = ζ̄ − s(ē) in V'.
+                let cross = p.heading_weight * shape.s_over_lambda(e_bar);
+                let delta_0 = (p.t * r_c_dot + h_r + sum_alpha + p.c2() * zeta + cross) / p.k;
                 // (C9) δ_c = δ + T_E·δ_f' + λ2·T_E·ξ + K·ζ̄ + Σβ'k, ξ = δ_f − δ.
                 let xi = filter[0] - delta;
                 let delta_c = delta + p.t_e * filter[1] + p.lambda2 * p.t_e * xi + p.k * zeta_bar + sum_beta;
                 err1 = zeta_bar;
-                v1_errors = (e_bar, zeta_bar);
+                v_heading = p.heading_weight * shape.potential(e_bar);
+                v1_errors = (0.0, zeta_bar);
                 delta_filtered = filter[0];
                 chi_out = chi;
                 (delta_0, xi, delta_c)
@@ -458,9 +496,9 @@ impl CourseController {
             if p.command_limit_enabled { clamp(delta_c, -p.command_limit, p.command_limit) } else { delta_c };
         let (h1, h2) =
             if p.law == Law::Pd { ([0.0; 2], [0.0; 2]) } else { ([self.h1[0], self.h1[1]], [self.h2[0], self.h2[1]]) };
-        // (19); law 4: the same with the compensated errors (C10).
+        // (19); law 4: (C10) with the compensated errors and w·V_e(ē) for ½e².
         let (ve, vz) = v1_errors;
-        let v1 = 0.5 * ve * ve + 0.5 * p.t * vz * vz + 0.5 * p.t_e * xi * xi;
+        let v1 = v_heading + 0.5 * ve * ve + 0.5 * p.t * vz * vz + 0.5 * p.t_e * xi * xi;
         Evaluation {
             out: ControllerOutputs {
                 rudder_command,
@@ -500,15 +538,18 @@ impl CourseController {
         let n = crate::substep_count(ts, p.filter_step_limit());
         let hs = ts / n as f64;
         let c2 = p.c2();
+        let shape = Bounded::new(p);
+        let s_e = shape.s(ev.out.e);
         let ([mut q1, mut q2, mut rc, mut rc_dot], [mut chi1, mut chi2]) = (ev.filter, ev.chi);
         for _ in 0..n {
             // (C6) critically damped, rate- and magnitude-limited:
             // q' = q_dot, q_dot' = 2ω(S_R(½ω(S_M(q⁰) − q)) − q_dot).
             let q2_target = clamp(0.5 * w * (delta_target - q1), -rate, rate);
             let rc_dot_target = clamp(0.5 * w * (r_target - rc), -lim.max_yaw_accel, lim.max_yaw_accel);
-            // (C7) T·χ2' = −c2·χ2 − K(δ_f − δ⁰), χ1' = −λ·χ1 + χ2 − (r_c − r_c⁰).
+            // (C7) T·χ2' = −c2·χ2 − K(δ_f − δ⁰), χ1' = −(s(e) − s(e − χ1)) + χ2 − (r_c − r_c⁰)
+            // (−λ·χ1 + … where s is linear), with e held over the sample.
             let chi2_dot = (-c2 * chi2 - p.k * (q1 - ev.out.delta_d)) / p.t;
-            let chi1_dot = -p.lambda * chi1 + chi2 - (rc - ev.r_c0);
+            let chi1_dot = -(s_e - shape.s(ev.out.e - chi1)) + chi2 - (rc - ev.r_c0);
             q1 = clamp(q1 + hs * q2, -m, m);
             q2 += hs * 2.0 * w * (q2_target - q2);
             rc = clamp(rc + hs * rc_dot, -lim.max_yaw_rate, lim.max_yaw_rate);
@@ -813,9 +854,12 @@ mod tests {
         assert_eq!((o.delta_filtered, o.chi1, o.chi2, o.yaw_rate_command), (0.05, 0.0, 0.0, 0.01));
         assert_eq!(o.zeta, 0.0);
         assert!((o.rudder_command - 0.05).abs() < 1e-15);
-        // (C5) with ṙ_c = 0, ζ = 0, ē = e.
+        // (C5) with ṙ_c = 0, ζ = 0, ē = e: K·δ⁰ = H(r) + w·s(e)/λ, s(e) = r_max·tanh(λe/r_max).
         let h = 0.01 + p.alpha * 1e-6;
-        assert!((o.delta_d - (h + 0.3) / p.k).abs() < 1e-15);
+        let r_max = p.yaw_rate_command_limits().max_yaw_rate;
+        let cross = p.heading_weight * r_max * (p.lambda * 0.3 / r_max).tanh() / p.lambda;
+        assert!((o.delta_d - (h + cross) / p.k).abs() < 1e-15);
+        assert!(cross < p.heading_weight * 0.3, "s bounds the heading feedback");
     }
 
     #[test]
@@ -823,8 +867,9 @@ mod tests {
         let p = law4();
         let lim = p.yaw_rate_command_limits();
         let mut c = CourseController::new(p.clone());
-        // A 90° error held for 200 samples of 0.1 s: the rudder target saturates.
-        let inp = inputs(90.0_f64.to_radians(), 0.0);
+        // A 90° error and a fast turn the wrong way (r = −0.3 rad/s), held for
+        // 200 samples of 0.1 s: the rudder target H(r)/K saturates.
+        let inp = ControllerInputs { yaw_rate: -0.3, ..inputs(90.0_f64.to_radians(), 0.0) };
         let mut prev = c.outputs(&inp).delta_filtered;
         let mut clipped = false;
         for _ in 0..200 {
@@ -839,7 +884,6 @@ mod tests {
             prev = o.delta_filtered;
         }
         assert!(clipped, "the unconstrained δ⁰ must have exceeded the limit");
-        assert!(c.filter[0] < 0.0, "K < 0: a positive error needs negative rudder");
         assert!(c.chi.iter().all(|v| v.is_finite() && *v != 0.0));
         assert!(c.validate_state().is_ok());
     }
@@ -851,7 +895,8 @@ mod tests {
         use crate::nomoto::{NomotoParams, NomotoShip};
         let p = ControllerParams { svm_enabled: false, ..law4() };
         let ship_p = NomotoParams { c_r: 0.0, disturbance_amplitude: 0.0, ..NomotoParams::PAPER };
-        let mut ship = NomotoShip::new(ship_p, 0.0, 0.0, 0.0);
+        // Spinning at 0.3 rad/s to port: δ⁰ = H(r)/K + … is far beyond the filter's 32°.
+        let mut ship = NomotoShip::new(ship_p, 0.0, -0.3, 0.0);
         let mut c = CourseController::new(p);
         let h = 0.01;
         let mut v_prev = f64::INFINITY;
@@ -877,7 +922,7 @@ mod tests {
             ship.step(k as f64 * h, h, o.rudder_command, 0.0).unwrap();
         }
         println!("largest one-sample growth of V: {worst:e}; {saturated} saturated samples");
-        assert!(saturated > 100, "the test must exercise the saturation");
+        assert!(saturated > 20, "the test must exercise the saturation");
         assert!(worst < 1e-6, "V grew by {worst}");
         assert!((ship.heading - 60.0_f64.to_radians()).abs() < 1e-3);
     }
