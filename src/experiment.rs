@@ -640,6 +640,31 @@ pub fn report(r: &Results) -> String {
          Law 4 and the SVM dictionary are derived in [docs/law4.md](docs/law4.md).\n",
         r.seed
     );
+    let _ = writeln!(o, "## Summary\n");
+    let _ = writeln!(
+        o,
+        "| law | course changes completed (of 16: 2 ships × 2 references × 4 angles) | Monte Carlo median heading RMSE, SVM off → best SVM variant |"
+    );
+    let _ = writeln!(o, "|---|---|---|");
+    for law in 1..=4 {
+        let done = r.course_changes.iter().filter(|c| c.law == law && c.completed).count();
+        let total = r.course_changes.iter().filter(|c| c.law == law).count();
+        let rows: Vec<&McRow> = r.monte_carlo.iter().filter(|x| x.law == law).collect();
+        let off = rows.iter().find(|x| x.svm == Svm::Off).map(|x| x.median_deg);
+        let best = rows.iter().filter(|x| x.svm != Svm::Off).min_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
+        let mc = match (off, best) {
+            (Some(off), Some(b)) => format!(
+                "{off:.4}° → {:.4}° ({}; {:+.0} %)",
+                b.median_deg,
+                b.svm.label(),
+                100.0 * (b.median_deg / off - 1.0)
+            ),
+            (Some(off), None) => format!("{off:.4}° (no SVM)"),
+            _ => "—".into(),
+        };
+        let _ = writeln!(o, "| {law} | {done} of {total} | {mc} |");
+    }
+    let _ = writeln!(o);
     let _ = writeln!(o, "## Course changes with a ±35°, 2.3 °/s steering gear\n");
     let _ = writeln!(
         o,
