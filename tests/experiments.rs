@@ -111,3 +111,21 @@ fn the_landscape_is_no_longer_flat() {
         close(f, law4.fitness[i][j], &format!("landscape at σ = {}, ε1 = {}", x[0], x[1]));
     }
 }
+
+#[test]
+fn the_law4_example_scenario_through_the_fmus_is_the_in_process_run() {
+    use helmsman::master::{FmuCache, System};
+    use helmsman::scenario::Scenario;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/law4-course-change.toml");
+    let scenario = Scenario::from_file(std::path::Path::new(path)).unwrap();
+    let mut cache = FmuCache::new(helmsman::fmus::dir());
+    let mut sys = System::new(&scenario, &mut cache, &[]).unwrap();
+    let col = sys.columns().iter().position(|c| c == "heading").expect("a heading column");
+    let mut fmu_heading = Vec::new();
+    sys.run(&[], |_, row| fmu_heading.push(row[col])).unwrap();
+    let (_, samples) = course_change(Ship::Nomoto, Reference::Filtered, 4, 90.0);
+    assert_eq!(fmu_heading.len(), samples.len());
+    let worst = fmu_heading.iter().zip(&samples).map(|(a, s)| (a - s.heading).abs()).fold(0.0, f64::max);
+    println!("law 4, 90° through the FMUs vs in-process: max |Δψ| = {worst:e} rad");
+    assert!(worst < 1e-12);
+}

@@ -123,8 +123,8 @@ struct Bounded {
 }
 
 impl Bounded {
-    fn new(p: &ControllerParams) -> Self {
-        Self { lambda: p.lambda, r_max: p.yaw_rate_command_limits().max_yaw_rate }
+    fn with_limit(p: &ControllerParams, r_max: f64) -> Self {
+        Self { lambda: p.lambda, r_max }
     }
 
     fn s(&self, x: f64) -> f64 {
@@ -402,7 +402,9 @@ impl CourseController {
         let e_dot = r_d - r;
         let f = 1.0 + p.alpha * r * r; // f(ψ, ψ') of (11)
         let law4 = p.law == Law::SvmL2Filtered;
-        let shape = Bounded::new(p);
+        // Law 4 only: the limits cost a cubic solve, kept off the paper laws' path.
+        let r_max = if law4 { p.yaw_rate_command_limits().max_yaw_rate } else { f64::INFINITY };
+        let shape = Bounded::with_limit(p, r_max);
         // (C1) unfiltered yaw-rate command r_d + λe; law 4 bounds the feedback
         // part smoothly, r_d + s(e), so that a large course error asks for a
         // turn the ship can make instead of winding up χ1.
@@ -411,7 +413,6 @@ impl CourseController {
         let (filter, chi) = if self.started {
             (self.filter, self.chi)
         } else {
-            let r_max = if law4 { p.yaw_rate_command_limits().max_yaw_rate } else { f64::INFINITY };
             ([clamp(delta, -p.filter_rudder_limit, p.filter_rudder_limit), 0.0, clamp(r, -r_max, r_max), 0.0], [0.0; 2])
         };
         // (14) ζ = ė + λe = r_c⁰ − r; law 4: ζ = r_c − r with the filtered r_c (C3).
@@ -538,7 +539,7 @@ impl CourseController {
         let n = crate::substep_count(ts, p.filter_step_limit());
         let hs = ts / n as f64;
         let c2 = p.c2();
-        let shape = Bounded::new(p);
+        let shape = Bounded::with_limit(p, lim.max_yaw_rate);
         let s_e = shape.s(ev.out.e);
         let ([mut q1, mut q2, mut rc, mut rc_dot], [mut chi1, mut chi2]) = (ev.filter, ev.chi);
         for _ in 0..n {
