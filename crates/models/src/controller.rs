@@ -330,12 +330,30 @@ pub struct CourseController {
     pub chi: [f64; 2],
 }
 
+/// The tuned weights of one channel: the paper's two or the dictionary's 25.
+enum Weights {
+    Paper([f64; 2]),
+    Dictionary([f64; DICTIONARY_SIZE]),
+}
+
+impl Weights {
+    fn values(&self) -> &[f64] {
+        match self {
+            Weights::Paper(w) => w,
+            Weights::Dictionary(w) => w,
+        }
+    }
+}
+
 /// Everything one evaluation of the law produces, including what the tuning needs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct Evaluation {
     out: ControllerOutputs,
     x: [f64; 2],
-    phi: [f64; DICTIONARY_SIZE],
+    /// φ of the paper's two support vectors (unused with the dictionary).
+    phi2: [f64; 2],
+    /// (r, ṙ_c), where the dictionary's kernels are evaluated.
+    kernel_at: [f64; 2],
     /// The error H1' learns from: ζ, or ζ̄ = ζ − χ2 under law 4.
     err1: f64,
     /// Law 4: the filter and χ state used at this sample.
@@ -343,6 +361,12 @@ struct Evaluation {
     chi: [f64; 2],
     /// Law 4: the unfiltered yaw-rate command r_c⁰ = r_d + λe.
     r_c0: f64,
+}
+
+/// Whether every value is finite: x − x is 0 for a finite x and NaN otherwise,
+/// and a branch-free sum keeps this hot-path check vectorisable.
+fn finite_all(xs: &[f64]) -> bool {
+    xs.iter().fold(0.0, |acc, v| acc + (v - v)) == 0.0
 }
 
 /// Gaussian kernel k(a, b) = exp(−‖a − b‖² / (2σ²)) (eq. 46).
@@ -366,32 +390,20 @@ impl CourseController {
         }
     }
 
-    /// Number of support vectors in use.
-    fn support_count(&self) -> usize {
-        if self.params.svm_dictionary { DICTIONARY_SIZE } else { 2 }
-    }
-
-    /// Kernel values φ_i: against x(k−1), x(k−2) of x = [e, ė] (paper), or
-    /// against the dictionary's centres of x = [r/r_s, ṙ_c/a_s].
-    fn kernels(&self, x_paper: [f64; 2], r: f64, r_c_dot: f64) -> [f64; DICTIONARY_SIZE] {
-        let p = &self.params;
-        let mut phi = [0.0; DICTIONARY_SIZE];
-        if p.svm_dictionary {
-            let x = [r / p.svm_rate_scale, r_c_dot / p.svm_accel_scale];
-            for (i, v) in phi.iter_mut().enumerate() {
-                *v = kernel([GRID[i / 5], GRID[i % 5]], x, p.sigma);
-            }
-        } else {
-            let [x1, x2] = if self.started { self.history } else { [x_paper, x_paper] };
-            phi[0] = kernel(x1, x_paper, p.sigma);
-            phi[1] = kernel(x2, x_paper, p.sigma);
-        }
-        phi
-    }
-
     /// Whether the SVM terms and their tuning are active for the chosen law.
     fn svm_active(&self) -> bool {
         self.params.svm_enabled && self.params.law != Law::Pd
+    }
+
+    /// Kernel values φ_i of the dictionary's centres at x = [r/r_s, ṙ_c/a_s].
+    fn dictionary_kernels(&self, r: f64, r_c_dot: f64) -> [f64; DICTIONARY_SIZE] {
+        let p = &self.params;
+        let x = [r / p.svm_rate_scale, r_c_dot / p.svm_accel_scale];
+        let mut phi = [0.0; DICTIONARY_SIZE];
+        for (i, v) in phi.iter_mut().enumerate() {
+            *v = kernel([GRID[i / 5], GRID[i % 5]], x, p.sigma);
+        }
+        phi
     }
 
     fn evaluate(&self, inp: &ControllerInputs) -> Evaluation {
@@ -420,15 +432,25 @@ impl CourseController {
             if law4 { (filter[2] - r, filter[3]) } else { (e_dot + p.lambda * e, a_d + p.lambda * e_dot) };
 
         // (47), (48): x = [e, ė]; support vectors x(k−1), x(k−2), or the dictionary.
+        // The paper's case stays scalar: it is the hot path of every tuning run.
         let x = [e, e_dot];
-        let phi = self.kernels(x, r, r_c_dot);
-        let n = self.support_count();
-        let (sum_alpha, sum_beta) = if self.svm_active() {
-            let a: f64 = self.h1[..n].iter().zip(&phi[..n]).map(|(h, k)| h * k).sum();
-            let b: f64 = self.h2[..n].iter().zip(&phi[..n]).map(|(h, k)| h * k).sum();
-            (a, b)
+        let mut phi2 = [0.0; 2];
+        let (sum_alpha, sum_beta) = if p.svm_dictionary {
+            if self.svm_active() {
+                let phi = self.dictionary_kernels(r, r_c_dot);
+                let dot = |h: &[f64; DICTIONARY_SIZE]| h.iter().zip(&phi).map(|(h, k)| h * k).sum::<f64>();
+                (dot(&self.h1), dot(&self.h2))
+            } else {
+                (0.0, 0.0)
+            }
         } else {
-            (0.0, 0.0)
+            let [x1, x2] = if self.started { self.history } else { [x, x] };
+            phi2 = [kernel(x1, x, p.sigma), kernel(x2, x, p.sigma)];
+            if self.svm_active() {
+                (self.h1[0] * phi2[0] + self.h1[1] * phi2[1], self.h2[0] * phi2[0] + self.h2[1] * phi2[1])
+            } else {
+                (0.0, 0.0)
+            }
         };
 
         let (mut err1, mut v1_errors, mut v_heading) = (zeta, (e, zeta), 0.0);
@@ -520,12 +542,43 @@ impl CourseController {
                 yaw_rate_command: if law4 { filter[2] } else { r_c0 },
             },
             x,
-            phi,
+            phi2,
+            kernel_at: [r, r_c_dot],
             err1,
             filter,
             chi,
             r_c0,
         }
+    }
+
+    /// H1', H2' after forward Euler of the tuning law (33) over `ts` with the
+    /// kernel values `phi` of the sample (unchanged if the SVM is inactive).
+    fn tuned<const N: usize>(
+        &self,
+        ev: &Evaluation,
+        ts: f64,
+        h1: &[f64; N],
+        h2: &[f64; N],
+        phi: &[f64; N],
+    ) -> ([f64; N], [f64; N]) {
+        let p = &self.params;
+        let (mut h1, mut h2) = (*h1, *h2);
+        if self.svm_active() {
+            // Law 4 learns from ζ̄, so that a saturated rudder winds up neither
+            // the command nor the weights.
+            let (zeta, xi) = (ev.err1, ev.out.xi);
+            // H2' learns from ξ (the error its u2 term acts on, as in (32));
+            // the printed variant keeps the paper's ζ throughout.
+            let err2 = if p.literal_zeta_in_command && p.law != Law::SvmL2Filtered { zeta } else { xi };
+            let norm = (zeta * zeta + xi * xi).sqrt(); // ‖[ζ, ξ]‖, eq. (34)
+            for i in 0..N {
+                // (33) H1' ← H1' + Ts(ε1·φ·ζ − ε2·|ζ|·H1').
+                h1[i] += ts * (p.eps1 * phi[i] * zeta - p.eps2 * zeta.abs() * h1[i]);
+                // (33) H2' ← H2' + Ts(ε1·φ·ξ − ε2·‖[ζ, ξ]‖·H2').
+                h2[i] += ts * (p.eps1 * phi[i] * err2 - p.eps2 * norm * h2[i]);
+            }
+        }
+        (h1, h2)
     }
 
     /// Law 4 between samples: the two command filters (C6) driven by the held
@@ -597,35 +650,32 @@ impl CourseController {
         }
         let ev = self.evaluate(inp);
         let p = &self.params;
-        let (mut h1, mut h2) = (self.h1, self.h2);
-        if self.svm_active() {
-            // Law 4 learns from ζ̄, so that a saturated rudder winds up neither
-            // the command nor the weights.
-            let (zeta, xi) = (ev.err1, ev.out.xi);
-            // H2' learns from ξ (the error its u2 term acts on, as in (32));
-            // the printed variant keeps the paper's ζ throughout.
-            let err2 = if p.literal_zeta_in_command && p.law != Law::SvmL2Filtered { zeta } else { xi };
-            let norm = (zeta * zeta + xi * xi).sqrt(); // ‖[ζ, ξ]‖, eq. (34)
-            for i in 0..self.support_count() {
-                // (33) H1' ← H1' + Ts(ε1·φ·ζ − ε2·|ζ|·H1').
-                h1[i] += ts * (p.eps1 * ev.phi[i] * zeta - p.eps2 * zeta.abs() * h1[i]);
-                // (33) H2' ← H2' + Ts(ε1·φ·ξ − ε2·‖[ζ, ξ]‖·H2').
-                h2[i] += ts * (p.eps1 * ev.phi[i] * err2 - p.eps2 * norm * h2[i]);
-            }
-        }
+        // The tuning works on a copy of the weights in use (2, or 25 with the
+        // dictionary), so that a refused step leaves the controller as it was.
+        let (h1, h2) = if p.svm_dictionary {
+            let phi = self.dictionary_kernels(ev.kernel_at[0], ev.kernel_at[1]);
+            let (h1, h2) = self.tuned(&ev, ts, &self.h1, &self.h2, &phi);
+            (Weights::Dictionary(h1), Weights::Dictionary(h2))
+        } else {
+            let (h1, h2) = self.tuned(&ev, ts, &[self.h1[0], self.h1[1]], &[self.h2[0], self.h2[1]], &ev.phi2);
+            (Weights::Paper(h1), Weights::Paper(h2))
+        };
         let history = if self.started { [ev.x, self.history[0]] } else { [ev.x, ev.x] };
         let (filter, chi) =
             if p.law == Law::SvmL2Filtered { self.advance_filter(&ev, ts) } else { (ev.filter, ev.chi) };
         let all_finite =
-            h1.iter().chain(&h2).chain(history.iter().flatten()).chain(&filter).chain(&chi).all(|v| v.is_finite());
+            [h1.values(), h2.values(), history.as_flattened(), &filter, &chi].iter().all(|xs| finite_all(xs));
         if !all_finite {
             return Err(format!(
-                "controller state became non-finite (alpha' = {h1:?}, beta' = {h2:?}, x = {:?})",
+                "controller state became non-finite (alpha' = {:?}, beta' = {:?}, x = {:?})",
+                h1.values(),
+                h2.values(),
                 ev.x
             ));
         }
-        self.h1 = h1;
-        self.h2 = h2;
+        let n = h1.values().len();
+        self.h1[..n].copy_from_slice(h1.values());
+        self.h2[..n].copy_from_slice(h2.values());
         self.history = history;
         self.filter = filter;
         self.chi = chi;
