@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NomotoShip" guid="{62379cad-c32b-53a2-bed0-e80bf73f004d}" description="First-order nonlinear Nomoto ship with rudder servo, modelling error and disturbance (Luo &amp; Cong 2016, eq. 3-5)" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NomotoShip" guid="{d672ce5c-028d-55c6-81f0-19b8eea5faf2}" description="First-order nonlinear Nomoto ship with rudder servo, modelling error and disturbance (Luo &amp; Cong 2016, eq. 3-5)" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NomotoShip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">

@@ -1,40 +1,80 @@
 //! Writes `modelDescription.xml` and the documentation page from a model's
 //! [`ModelInfo`], so the interface is declared exactly once. The output is
-//! deterministic (no date), so a committed copy can be checked for staleness.
-
-use std::io::Cursor;
-
-use quick_xml::Writer;
-use quick_xml::escape::escape;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+//! deterministic (no date), so a committed copy can be checked for staleness,
+//! and the GUID is a hash of this XML itself (without its `guid` attribute):
+//! it changes exactly when what the modelDescription says changes. The writer
+//! has no dependencies because every FMU runs it once per instantiation to
+//! know its own GUID.
 
 use crate::export::LOG_CATEGORIES;
 use crate::model::{Causality, Initial, Kind, ModelInfo, Unit, Variability, Variable};
 
-type Xml = Writer<Cursor<Vec<u8>>>;
-
-fn io(e: impl std::fmt::Display) -> String {
-    format!("cannot write the modelDescription: {e}")
-}
-
-fn empty(w: &mut Xml, name: &str, attrs: &[(&str, String)]) -> Result<(), String> {
-    let mut e = BytesStart::new(name);
-    for (k, v) in attrs {
-        e.push_attribute((*k, v.as_str()));
+/// `&`, `<`, `>`, `"` and `'` as XML entities.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            _ => out.push(c),
+        }
     }
-    w.write_event(Event::Empty(e)).map_err(io)
+    out
 }
 
-fn start(w: &mut Xml, name: &str, attrs: &[(&str, String)]) -> Result<(), String> {
-    let mut e = BytesStart::new(name);
-    for (k, v) in attrs {
-        e.push_attribute((*k, v.as_str()));
+/// An indenting XML writer (two spaces a level), enough for a modelDescription.
+struct Xml {
+    text: String,
+    depth: usize,
+}
+
+impl Xml {
+    fn new() -> Self {
+        Xml { text: String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>"), depth: 0 }
     }
-    w.write_event(Event::Start(e)).map_err(io)
-}
-
-fn end(w: &mut Xml, name: &str) -> Result<(), String> {
-    w.write_event(Event::End(BytesEnd::new(name))).map_err(io)
+    fn line(&mut self) {
+        self.text.push('\n');
+        for _ in 0..self.depth {
+            self.text.push_str("  ");
+        }
+    }
+    fn open_tag(&mut self, name: &str, attrs: &[(&str, String)]) {
+        self.line();
+        self.text.push('<');
+        self.text.push_str(name);
+        for (k, v) in attrs {
+            self.text.push(' ');
+            self.text.push_str(k);
+            self.text.push_str("=\"");
+            self.text.push_str(&escape(v));
+            self.text.push('"');
+        }
+    }
+    fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
+        self.open_tag(name, attrs);
+        self.text.push_str("/>");
+    }
+    fn start(&mut self, name: &str, attrs: &[(&str, String)]) {
+        self.open_tag(name, attrs);
+        self.text.push('>');
+        self.depth += 1;
+    }
+    fn end(&mut self, name: &str) {
+        self.depth -= 1;
+        self.line();
+        self.text.push_str("</");
+        self.text.push_str(name);
+        self.text.push('>');
+    }
+    fn comment(&mut self, text: &str) {
+        self.line();
+        self.text.push_str("<!--");
+        self.text.push_str(text);
+        self.text.push_str("-->");
+    }
 }
 
 fn causality(c: Causality) -> &'static str {
@@ -79,20 +119,17 @@ fn units(info: &ModelInfo) -> Vec<Unit> {
     out
 }
 
-/// 1-based index of the variable with this value reference (the ModelStructure's
-/// `index` and `dependencies` refer to positions in ModelVariables).
-fn index_of(info: &ModelInfo, vr: u32) -> Result<usize, String> {
-    info.variables
+/// 1-based indices of the variables with these value references (the
+/// ModelStructure's `index` and `dependencies` refer to positions in
+/// ModelVariables); [`ModelInfo::check`] has made sure every one exists.
+fn dependency_list(info: &ModelInfo, deps: &[u32]) -> String {
+    let mut idx: Vec<usize> = deps
         .iter()
-        .position(|v| v.value_reference == vr)
+        .filter_map(|d| info.variables.iter().position(|v| v.value_reference == *d))
         .map(|i| i + 1)
-        .ok_or_else(|| format!("dependency on unknown value reference {vr}"))
-}
-
-fn dependency_list(info: &ModelInfo, deps: &[u32]) -> Result<String, String> {
-    let mut idx = deps.iter().map(|d| index_of(info, *d)).collect::<Result<Vec<_>, _>>()?;
+        .collect();
     idx.sort_unstable();
-    Ok(idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" "))
+    idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
 }
 
 fn is_initial_unknown(v: &Variable) -> bool {
@@ -103,25 +140,33 @@ fn is_initial_unknown(v: &Variable) -> bool {
 /// The complete `modelDescription.xml` of a Co-Simulation FMU.
 pub fn model_description(info: &ModelInfo) -> Result<String, String> {
     info.check()?;
-    let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).map_err(io)?;
-    start(
-        &mut w,
-        "fmiModelDescription",
-        &[
-            ("fmiVersion", "2.0".into()),
-            ("modelName", info.model_identifier.into()),
-            ("guid", info.guid()),
-            ("description", info.description.into()),
-            ("author", info.author.into()),
-            ("version", info.version.into()),
-            ("generationTool", format!("helmsman fmi2 {}", env!("CARGO_PKG_VERSION"))),
-            ("variableNamingConvention", "flat".into()),
-            ("numberOfEventIndicators", "0".into()),
-        ],
-    )?;
-    empty(
-        &mut w,
+    Ok(write(info, Some(&guid(info))))
+}
+
+/// The GUID of the interface: an RFC 4122 name-based (version 5 layout)
+/// identifier over the modelDescription written without its `guid` attribute.
+pub fn guid(info: &ModelInfo) -> String {
+    // A fixed namespace of this project, so the GUID depends on the interface only.
+    const NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6d1c_53a4_0b6e_4f0e_9a8e_2f3c_7b5d_1e90);
+    format!("{{{}}}", uuid::Uuid::new_v5(&NAMESPACE, write(info, None).as_bytes()))
+}
+
+fn write(info: &ModelInfo, guid: Option<&str>) -> String {
+    let mut w = Xml::new();
+    let mut root: Vec<(&str, String)> = vec![("fmiVersion", "2.0".into()), ("modelName", info.model_identifier.into())];
+    if let Some(g) = guid {
+        root.push(("guid", g.into()));
+    }
+    root.extend([
+        ("description", info.description.into()),
+        ("author", info.author.into()),
+        ("version", info.version.into()),
+        ("generationTool", format!("helmsman fmi2 {}", env!("CARGO_PKG_VERSION"))),
+        ("variableNamingConvention", "flat".into()),
+        ("numberOfEventIndicators", "0".into()),
+    ]);
+    w.start("fmiModelDescription", &root);
+    w.empty(
         "CoSimulation",
         &[
             ("modelIdentifier", info.model_identifier.into()),
@@ -136,12 +181,12 @@ pub fn model_description(info: &ModelInfo) -> Result<String, String> {
             ("canSerializeFMUstate", "true".into()),
             ("providesDirectionalDerivative", "false".into()),
         ],
-    )?;
+    );
     let used = units(info);
     if !used.is_empty() {
-        start(&mut w, "UnitDefinitions", &[])?;
+        w.start("UnitDefinitions", &[]);
         for u in &used {
-            start(&mut w, "Unit", &[("name", u.name.into())])?;
+            w.start("Unit", &[("name", u.name.into())]);
             let mut base = Vec::new();
             if u.s != 0 {
                 base.push(("s", u.s.to_string()));
@@ -152,32 +197,31 @@ pub fn model_description(info: &ModelInfo) -> Result<String, String> {
             if u.m() != 0 {
                 base.push(("m", u.m().to_string()));
             }
-            empty(&mut w, "BaseUnit", &base)?;
+            w.empty("BaseUnit", &base);
             if let Some((name, factor)) = u.display {
-                empty(&mut w, "DisplayUnit", &[("name", name.into()), ("factor", factor.to_string())])?;
+                w.empty("DisplayUnit", &[("name", name.into()), ("factor", factor.to_string())]);
             }
-            end(&mut w, "Unit")?;
+            w.end("Unit");
         }
-        end(&mut w, "UnitDefinitions")?;
+        w.end("UnitDefinitions");
     }
-    start(&mut w, "LogCategories", &[])?;
+    w.start("LogCategories", &[]);
     for (name, description) in LOG_CATEGORIES {
-        empty(&mut w, "Category", &[("name", name.into()), ("description", description.into())])?;
+        w.empty("Category", &[("name", name.into()), ("description", description.into())]);
     }
-    end(&mut w, "LogCategories")?;
+    w.end("LogCategories");
     let de = info.default_experiment;
-    empty(
-        &mut w,
+    w.empty(
         "DefaultExperiment",
         &[
             ("startTime", de.start_time.to_string()),
             ("stopTime", de.stop_time.to_string()),
             ("stepSize", de.step_size.to_string()),
         ],
-    )?;
-    start(&mut w, "ModelVariables", &[])?;
+    );
+    w.start("ModelVariables", &[]);
     for (i, v) in info.variables.iter().enumerate() {
-        w.write_event(Event::Comment(BytesText::new(&format!(" index {} ", i + 1)))).map_err(io)?;
+        w.comment(&format!(" index {} ", i + 1));
         let mut attrs = vec![
             ("name", v.name.to_string()),
             ("valueReference", v.value_reference.to_string()),
@@ -188,7 +232,7 @@ pub fn model_description(info: &ModelInfo) -> Result<String, String> {
         if let Some(init) = v.initial {
             attrs.push(("initial", initial(init).into()));
         }
-        start(&mut w, "ScalarVariable", &attrs)?;
+        w.start("ScalarVariable", &attrs);
         match v.kind {
             Kind::Real { start, unit, min, max } => {
                 let mut a = Vec::new();
@@ -207,7 +251,7 @@ pub fn model_description(info: &ModelInfo) -> Result<String, String> {
                 if let Some(x) = start {
                     a.push(("start", x.to_string()));
                 }
-                empty(&mut w, "Real", &a)?;
+                w.empty("Real", &a);
             }
             Kind::Integer { start, min, max } => {
                 let mut a = Vec::new();
@@ -220,45 +264,45 @@ pub fn model_description(info: &ModelInfo) -> Result<String, String> {
                 if let Some(x) = start {
                     a.push(("start", x.to_string()));
                 }
-                empty(&mut w, "Integer", &a)?;
+                w.empty("Integer", &a);
             }
             Kind::Boolean { start } => {
                 let a: Vec<(&str, String)> = start.map(|b| ("start", b.to_string())).into_iter().collect();
-                empty(&mut w, "Boolean", &a)?;
+                w.empty("Boolean", &a);
             }
         }
-        end(&mut w, "ScalarVariable")?;
+        w.end("ScalarVariable");
     }
-    end(&mut w, "ModelVariables")?;
-    start(&mut w, "ModelStructure", &[])?;
+    w.end("ModelVariables");
+    w.start("ModelStructure", &[]);
     let outputs: Vec<(usize, &Variable)> =
         info.variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
     if !outputs.is_empty() {
-        start(&mut w, "Outputs", &[])?;
+        w.start("Outputs", &[]);
         for (i, v) in &outputs {
-            let deps = dependency_list(info, v.output_dependencies)?;
-            empty(&mut w, "Unknown", &[("index", (i + 1).to_string()), ("dependencies", deps)])?;
+            let deps = dependency_list(info, v.output_dependencies);
+            w.empty("Unknown", &[("index", (i + 1).to_string()), ("dependencies", deps)]);
         }
-        end(&mut w, "Outputs")?;
+        w.end("Outputs");
     }
     let initial_unknowns: Vec<(usize, &Variable)> =
         info.variables.iter().enumerate().filter(|(_, v)| is_initial_unknown(v)).collect();
     if !initial_unknowns.is_empty() {
-        start(&mut w, "InitialUnknowns", &[])?;
+        w.start("InitialUnknowns", &[]);
         for (i, v) in &initial_unknowns {
             let mut a = vec![("index", (i + 1).to_string())];
             if let Some(d) = v.initial_dependencies {
-                a.push(("dependencies", dependency_list(info, d)?));
+                a.push(("dependencies", dependency_list(info, d)));
             }
-            empty(&mut w, "Unknown", &a)?;
+            w.empty("Unknown", &a);
         }
-        end(&mut w, "InitialUnknowns")?;
+        w.end("InitialUnknowns");
     }
-    end(&mut w, "ModelStructure")?;
-    end(&mut w, "fmiModelDescription")?;
-    let mut text = String::from_utf8(w.into_inner().into_inner()).map_err(io)?;
+    w.end("ModelStructure");
+    w.end("fmiModelDescription");
+    let mut text = w.text;
     text.push('\n');
-    Ok(text)
+    text
 }
 
 fn fmt_start(v: &Variable) -> String {
@@ -294,7 +338,7 @@ pub fn documentation(info: &ModelInfo) -> String {
             variability(v.variability),
             ty,
             escape(unit),
-            escape(fmt_start(v)),
+            escape(&fmt_start(v)),
             escape(v.description)
         ));
     }
@@ -328,7 +372,7 @@ code, pre {{ background: #f4f4f4; }}
         id = escape(info.model_identifier),
         desc = escape(info.description),
         doc = info.documentation,
-        guid = info.guid(),
+        guid = guid(info),
         rows = rows,
         start = info.default_experiment.start_time,
         stop = info.default_experiment.stop_time,

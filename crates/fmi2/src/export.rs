@@ -350,16 +350,7 @@ impl Scalar for fmi2Real {
         if !v.is_finite() {
             return Err(format!("'{}' cannot be set to {v}: values must be finite", var.name));
         }
-        if let Kind::Real { min, max, .. } = var.kind
-            && (min.is_some_and(|lo| v < lo) || max.is_some_and(|hi| v > hi))
-        {
-            return Err(format!(
-                "'{}' = {v} is outside its range [{}, {}]",
-                var.name,
-                min.map_or("-inf".into(), |x| x.to_string()),
-                max.map_or("inf".into(), |x| x.to_string())
-            ));
-        }
+        var.check_range(v)?;
         m.check_real(var.value_reference, v).map_err(|e| format!("'{}' = {v} refused: {e}", var.name))
     }
     fn set<M: Model>(m: &mut M, vr: u32, v: f64) {

@@ -4,6 +4,7 @@
 
 pub mod types;
 
+pub mod declare;
 pub mod export;
 #[cfg(feature = "fuzzing")]
 pub mod fuzzing;
@@ -11,7 +12,8 @@ pub mod fuzzing;
 pub mod import;
 pub mod model;
 
-#[cfg(feature = "describe")]
 pub mod describe;
 
-pub use model::{Causality, DefaultExperiment, Initial, Kind, Model, ModelInfo, Unit, Variability, Variable, units};
+pub use model::{
+    Causality, DefaultExperiment, Initial, Kind, Model, ModelInfo, Unit, Variability, Variable, Variables, units,
+};

@@ -18,6 +18,11 @@ pub use nomoto_ship::NomotoShipFmu;
 
 use fmi2::{Model, ModelInfo};
 
+/// Check of a parameter that must not be zero (a gain the laws divide by).
+fn nonzero(v: f64) -> Result<(), String> {
+    if v == 0.0 { Err("must not be zero".into()) } else { Ok(()) }
+}
+
 /// Version written into every modelDescription (and folded into the GUID).
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 

@@ -41,7 +41,7 @@ impl Law {
     }
 
     /// The interface number of the law.
-    pub fn as_i32(self) -> i32 {
+    pub const fn as_i32(self) -> i32 {
         self as i32
     }
 }
@@ -159,42 +159,46 @@ const FILTER_MAX_STEP: f64 = 0.01;
 pub const MAX_SUBSTEPS: u64 = 1_000_000;
 
 impl Default for ControllerParams {
-    /// The paper's gains, PSO result and nominal model (SPEC §2, §4).
+    /// [`ControllerParams::PAPER`].
     fn default() -> Self {
-        Self {
-            law: Law::SvmL2,
-            lambda: 0.1,
-            lambda1: 2.0,
-            lambda2: 2.0,
-            sigma: 0.4356,
-            eps1: 0.1,
-            eps2: 0.1,
-            k1: 5.0,
-            k2: 50.0,
-            mu1: 0.25,
-            r2: 1.0,
-            k: -0.95,
-            t: 10.31,
-            alpha: 81.75,
-            t_e: 0.72,
-            svm_enabled: true,
-            literal_pd_sign: false,
-            literal_zeta_in_command: false,
-            command_limit_enabled: false,
-            command_limit: 35.0_f64.to_radians(),
-            svm_dictionary: false,
-            svm_rate_scale: 0.05,
-            svm_accel_scale: 0.005,
-            filter_rudder_limit: 32.0_f64.to_radians(),
-            filter_rudder_rate_limit: 2.0_f64.to_radians(),
-            filter_omega: 10.0,
-            filter_margin: 0.8,
-            heading_weight: 0.35,
-        }
+        Self::PAPER
     }
 }
 
 impl ControllerParams {
+    /// The paper's gains, PSO result and nominal model (SPEC §2, §4): the
+    /// CourseController FMU's start values.
+    pub const PAPER: Self = Self {
+        law: Law::SvmL2,
+        lambda: 0.1,
+        lambda1: 2.0,
+        lambda2: 2.0,
+        sigma: 0.4356,
+        eps1: 0.1,
+        eps2: 0.1,
+        k1: 5.0,
+        k2: 50.0,
+        mu1: 0.25,
+        r2: 1.0,
+        k: -0.95,
+        t: 10.31,
+        alpha: 81.75,
+        t_e: 0.72,
+        svm_enabled: true,
+        literal_pd_sign: false,
+        literal_zeta_in_command: false,
+        command_limit_enabled: false,
+        command_limit: 35.0_f64.to_radians(),
+        svm_dictionary: false,
+        svm_rate_scale: 0.05,
+        svm_accel_scale: 0.005,
+        filter_rudder_limit: 32.0_f64.to_radians(),
+        filter_rudder_rate_limit: 2.0_f64.to_radians(),
+        filter_omega: 10.0,
+        filter_margin: 0.8,
+        heading_weight: 0.35,
+    };
+
     /// Checks the parameters; the message names the offending parameter and value.
     pub fn validate(&self) -> Result<(), String> {
         non_negative("lambda", self.lambda)?;

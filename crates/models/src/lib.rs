@@ -22,6 +22,7 @@ pub mod controller;
 pub mod mariner;
 pub mod nomoto;
 pub mod reference;
+pub mod units;
 
 pub use closed_loop::{
     Metrics, MetricsAccumulator, Plant, Sample, Scenario, simulate, simulate_collect, simulate_plant,

@@ -66,7 +66,7 @@ impl ReferenceMode {
     }
 
     /// The interface number of the mode.
-    pub fn as_i32(self) -> i32 {
+    pub const fn as_i32(self) -> i32 {
         self as i32
     }
 }
@@ -163,34 +163,38 @@ fn solve_cubic_rate(alpha: f64, c: f64) -> f64 {
 }
 
 impl Default for ReferenceParams {
+    /// [`ReferenceParams::PAPER`].
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+impl ReferenceParams {
     /// Harmonic paper reference (A = 10°, P = 100 s, ψ_0 = 0). Filter values
     /// for setpoint mode: ω_n = 0.1 rad/s with ζ_n = 1 gives a 10° course
     /// change in about 60 s (the scale of the ship's T = 10 s);
     /// r_max = 1 °/s (60 °/min, an upper rate-of-turn setting of merchant
     /// autopilots) and a_max = 0.2 °/s² (full rate in 5 s, far below the
-    /// ≈ 3 °/s² this ship reaches with 35° of rudder).
-    fn default() -> Self {
-        Self {
-            mode: ReferenceMode::Harmonic,
-            amplitude: 10.0_f64.to_radians(),
-            period: 100.0,
-            offset: 0.0,
-            omega_n: 0.1,
-            zeta_n: 1.0,
-            max_yaw_rate: 1.0_f64.to_radians(),
-            max_yaw_accel: 0.2_f64.to_radians(),
-            heading_start: 0.0,
-            ship_k: -0.95,
-            ship_t: 10.31,
-            ship_alpha: 81.75,
-            rudder_limit: 35.0_f64.to_radians(),
-            rudder_rate_limit: 2.3_f64.to_radians(),
-            rudder_margin: 0.5,
-        }
-    }
-}
+    /// ≈ 3 °/s² this ship reaches with 35° of rudder). The HeadingReference
+    /// FMU's start values.
+    pub const PAPER: Self = Self {
+        mode: ReferenceMode::Harmonic,
+        amplitude: 10.0_f64.to_radians(),
+        period: 100.0,
+        offset: 0.0,
+        omega_n: 0.1,
+        zeta_n: 1.0,
+        max_yaw_rate: 1.0_f64.to_radians(),
+        max_yaw_accel: 0.2_f64.to_radians(),
+        heading_start: 0.0,
+        ship_k: -0.95,
+        ship_t: 10.31,
+        ship_alpha: 81.75,
+        rudder_limit: 35.0_f64.to_radians(),
+        rudder_rate_limit: 2.3_f64.to_radians(),
+        rudder_margin: 0.5,
+    };
 
-impl ReferenceParams {
     /// Checks the parameters; the message names the offending parameter and value.
     pub fn validate(&self) -> Result<(), String> {
         finite("amplitude", self.amplitude)?;
