@@ -15,13 +15,11 @@ use std::process::Command;
 #[path = "build/ssp.rs"]
 mod ssp;
 
-/// (cargo package, modelIdentifier) of every FMU.
-const FMUS: &[(&str, &str)] = &[
-    ("nomoto-ship", "NomotoShip"),
-    ("course-controller", "CourseController"),
-    ("heading-reference", "HeadingReference"),
-    ("mariner-ship", "MarinerShip"),
-];
+/// (cargo package, modelIdentifier) of every FMU, from the one list in
+/// `fmu_interface` (the package of model `FooBar` is `fmus/foo-bar`).
+fn fmus() -> Vec<(String, &'static str)> {
+    fmu_interface::all().iter().map(|i| (fmu_interface::package_name(i.model_identifier), i.model_identifier)).collect()
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -48,11 +46,18 @@ fn run() -> Result<(), String> {
         None => manifest_dir.join("target"),
     };
     let fmu_dir = target_dir.join("fmu");
-    for (package, id) in FMUS {
+    println!("cargo:rerun-if-changed=fmus");
+    // `helmsman::fmus::ALL`, generated from the same list.
+    let mut list = String::from("/// Paths by model identifier, as packaged by build.rs.\n");
+    list.push_str(&format!("pub const ALL: [(&str, &str); {}] = [\n", fmus().len()));
+    for (package, id) in fmus() {
         println!("cargo:rerun-if-changed=fmus/{package}");
         let path = fmu_dir.join(format!("{id}.fmu"));
-        println!("cargo:rustc-env=HELMSMAN_FMU_{}={}", id.to_uppercase(), path.display());
+        list.push_str(&format!("    ({id:?}, {:?}),\n", path.display().to_string()));
     }
+    list.push_str("];\n");
+    let out_dir = PathBuf::from(env::var("OUT_DIR").map_err(|e| e.to_string())?);
+    fs::write(out_dir.join("fmus.rs"), list).map_err(|e| format!("cannot write fmus.rs: {e}"))?;
     if env::var_os("HELMSMAN_SKIP_FMU_BUILD").is_some_and(|v| !v.is_empty() && v != "0") {
         println!("cargo:warning=HELMSMAN_SKIP_FMU_BUILD is set: the FMUs in {} were not rebuilt", fmu_dir.display());
         return Ok(());
@@ -82,8 +87,8 @@ fn run() -> Result<(), String> {
     if target != host {
         cmd.args(["--target", &target]);
     }
-    for (package, _) in FMUS {
-        cmd.args(["-p", package]);
+    for (package, _) in fmus() {
+        cmd.args(["-p", &package]);
     }
     let out = cmd.output().map_err(|e| format!("cannot run the nested cargo build: {e}"))?;
     if !out.status.success() {
@@ -92,10 +97,10 @@ fn run() -> Result<(), String> {
     let lib_dir = if target != host { build_dir.join(&target).join("release") } else { build_dir.join("release") };
 
     fs::create_dir_all(&fmu_dir).map_err(|e| format!("cannot create {}: {e}", fmu_dir.display()))?;
-    for (_, id) in FMUS {
+    for (_, id) in fmus() {
         let info = fmu_interface::all()
             .into_iter()
-            .find(|i| i.model_identifier == *id)
+            .find(|i| i.model_identifier == id)
             .ok_or_else(|| format!("no model table for {id}"))?;
         let lib = lib_dir.join(format!("lib{id}.so"));
         let binary = fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;

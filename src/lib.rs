@@ -18,13 +18,7 @@ pub mod tune;
 pub mod fmus {
     use std::path::PathBuf;
 
-    /// Paths by model identifier, as packaged by build.rs.
-    pub const ALL: [(&str, &str); 4] = [
-        ("NomotoShip", env!("HELMSMAN_FMU_NOMOTOSHIP")),
-        ("CourseController", env!("HELMSMAN_FMU_COURSECONTROLLER")),
-        ("HeadingReference", env!("HELMSMAN_FMU_HEADINGREFERENCE")),
-        ("MarinerShip", env!("HELMSMAN_FMU_MARINERSHIP")),
-    ];
+    include!(concat!(env!("OUT_DIR"), "/fmus.rs"));
 
     /// The `.fmu` of a model identifier, e.g. `NomotoShip`.
     pub fn path(model_identifier: &str) -> Option<PathBuf> {

@@ -21,6 +21,7 @@ pub mod closed_loop;
 pub mod controller;
 pub mod mariner;
 pub mod nomoto;
+pub mod nomoto2;
 pub mod reference;
 pub mod units;
 
@@ -30,6 +31,7 @@ pub use closed_loop::{
 pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
 pub use mariner::{MarinerParams, MarinerShip};
 pub use nomoto::{NomotoParams, NomotoShip};
+pub use nomoto2::{Nomoto2Params, Nomoto2Ship};
 pub use reference::{FilterLimits, HeadingReference, ReferenceMode, ReferenceParams};
 
 /// Number of equal sub-steps of at most `max_step` that cover `h` exactly.
