@@ -7,7 +7,16 @@ use fmi2::import::probe::{self, ArrayCall};
 use fmi2::import::{CallError, Fmu, Instance};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
-const MODELS: [&str; 4] = ["NomotoShip", "CourseController", "HeadingReference", "MarinerShip"];
+/// Every FMU of the project, from the one list.
+const MODELS: [&str; helmsman::fmus::ALL.len()] = {
+    let mut ids = [""; helmsman::fmus::ALL.len()];
+    let mut i = 0;
+    while i < ids.len() {
+        ids[i] = helmsman::fmus::ALL[i].0;
+        i += 1;
+    }
+    ids
+};
 
 fn open(id: &str) -> Fmu {
     Fmu::open(helmsman::fmus::path(id).unwrap()).unwrap_or_else(|e| panic!("{id}: {e}"))

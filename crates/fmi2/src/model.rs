@@ -391,6 +391,12 @@ impl ModelInfo {
         self.variables.iter().find(|v| v.value_reference == vr && v.base_type() == base)
     }
 
+    /// The name of the variable with this value reference, for messages that
+    /// must name it without repeating its declaration (`"?"` if unknown).
+    pub fn name_of(&self, vr: u32) -> &'static str {
+        self.any_variable(vr).map_or("?", |v| v.name)
+    }
+
     /// A variable with this value reference of any type (for error messages).
     pub fn any_variable(&self, vr: u32) -> Option<&'static Variable> {
         self.variables.iter().find(|v| v.value_reference == vr)

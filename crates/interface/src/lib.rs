@@ -15,8 +15,8 @@ mod nomoto_ship;
 pub use course_controller::CourseControllerFmu;
 pub use heading_reference::HeadingReferenceFmu;
 pub use mariner_ship::MarinerShipFmu;
-pub use nomoto2_ship::Nomoto2ShipFmu;
 pub use nomoto_ship::NomotoShipFmu;
+pub use nomoto2_ship::Nomoto2ShipFmu;
 
 use fmi2::{Model, ModelInfo};
 
@@ -175,10 +175,8 @@ mod tests {
     #[test]
     fn the_fmus_folder_matches_the_registry() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fmus");
-        let mut dirs: Vec<String> = std::fs::read_dir(&root)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
+        let mut dirs: Vec<String> =
+            std::fs::read_dir(&root).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
         dirs.sort();
         let mut listed: Vec<String> = all().iter().map(|i| package_name(i.model_identifier)).collect();
         listed.sort();

@@ -159,15 +159,21 @@ impl Model for MarinerShipFmu {
     fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
         let ship = MarinerShip::new(self.ship.params.clone(), self.starts.state());
         ship.params.validate()?;
+        let name = |vr| Self::INFO.name_of(vr);
         if ship.rudder_angle().abs() > ship.params.rudder_limit {
             return Err(format!(
-                "rudder_angle_start = {} lies outside rudder_limit = {}",
-                self.starts.rudder_angle, ship.params.rudder_limit
+                "{} = {} lies outside {} = {}",
+                name(RUDDER_ANGLE_START),
+                self.starts.rudder_angle,
+                name(RUDDER_LIMIT),
+                ship.params.rudder_limit
             ));
         }
         if ship.surge_speed() <= 0.0 {
             return Err(format!(
-                "U0 + surge_speed_perturbation_start = {} must be > 0 (the model needs headway)",
+                "{} + {} = {} must be > 0 (the model needs headway)",
+                name(U0),
+                name(SURGE_PERTURBATION_START),
                 ship.surge_speed()
             ));
         }

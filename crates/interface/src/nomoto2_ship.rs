@@ -70,15 +70,12 @@ impl Model for Nomoto2ShipFmu {
         self.ship = ship;
         Ok(())
     }
-
     fn check_step(&self, h: f64) -> Result<(), String> {
         self.ship.check_step(h)
     }
-
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         self.ship.step(h, self.rudder_command)
     }
-
     fn validate_state(&self) -> Result<(), String> {
         self.ship.validate_state()
     }

@@ -129,9 +129,13 @@ impl Model for NomotoShipFmu {
             NomotoShip::new(self.ship.params.clone(), self.heading_start, self.yaw_rate_start, self.rudder_angle_start);
         let p = &ship.params;
         if p.rudder_limit_enabled && ship.rudder_angle.abs() > p.rudder_limit {
+            let name = |vr| Self::INFO.name_of(vr);
             return Err(format!(
-                "rudder_angle_start = {} lies outside the enabled rudder_limit = {}",
-                ship.rudder_angle, p.rudder_limit
+                "{} = {} lies outside the enabled {} = {}",
+                name(RUDDER_ANGLE_START),
+                ship.rudder_angle,
+                name(RUDDER_LIMIT),
+                p.rudder_limit
             ));
         }
         ship.validate_state()?;
