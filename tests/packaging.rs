@@ -81,6 +81,16 @@ fn committed_model_descriptions_are_current() {
         stale.is_empty(),
         "stale modelDescription copies: {stale:?}; run `HELMSMAN_BLESS=1 cargo test --test packaging` and commit them"
     );
+    // The folder holds exactly the registry's FMUs (the cross-tool tests list it).
+    let mut files: Vec<String> = std::fs::read_dir(root().join("modelDescription"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    let mut expected: Vec<String> =
+        fmu_interface::all().iter().map(|i| format!("{}.xml", i.model_identifier)).collect();
+    expected.sort();
+    assert_eq!(files, expected, "modelDescription/ and the registry of FMUs disagree");
 }
 
 #[test]

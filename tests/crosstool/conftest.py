@@ -12,6 +12,9 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = pathlib.Path(os.environ.get("HELMSMAN_FMU_DIR", ROOT / "target" / "fmu"))
 MODELS = ["NomotoShip", "CourseController", "HeadingReference"]
+# Every FMU of the project: one committed modelDescription each (tests/packaging.rs
+# keeps that folder equal to the Rust registry, the one list of FMUs).
+ALL_MODELS = sorted(p.stem for p in (ROOT / "modelDescription").glob("*.xml"))
 
 
 def fmu_path(model: str) -> pathlib.Path:
@@ -23,4 +26,9 @@ def fmu_path(model: str) -> pathlib.Path:
 
 @pytest.fixture(params=MODELS)
 def model(request):
+    return request.param
+
+
+@pytest.fixture(params=ALL_MODELS)
+def any_model(request):
     return request.param

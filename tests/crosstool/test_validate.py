@@ -18,8 +18,8 @@ def tool(name):
     return str(path)
 
 
-def test_fmpy_validate(model):
-    fmu = fmu_path(model)
+def test_fmpy_validate(any_model):
+    fmu = fmu_path(any_model)
     p = subprocess.run([tool("fmpy"), "validate", str(fmu)], capture_output=True, text=True, timeout=120)
     out = p.stdout + p.stderr
     print(out)
@@ -28,8 +28,8 @@ def test_fmpy_validate(model):
     assert lines == ["No problems found."], f"fmpy validate {fmu.name} reported:\n{out}"
 
 
-def test_fmutool_check(model):
-    fmu = fmu_path(model)
+def test_fmutool_check(any_model):
+    fmu = fmu_path(any_model)
     p = subprocess.run([tool("fmutool"), "-input", str(fmu), "-check"], capture_output=True, text=True, timeout=120)
     out = p.stdout + p.stderr
     print(out)
