@@ -8,6 +8,7 @@ use std::path::{Component, Path, PathBuf};
 use tempfile::TempDir;
 
 use super::error::ImportError;
+use super::limits::Limits;
 
 /// Where the FMU's files are: an extracted archive (removed when `temp` drops)
 /// or a directory the user gave.
@@ -20,7 +21,7 @@ pub(crate) struct Unpacked {
 
 /// Unpacks `path` (an `.fmu` file) into a fresh temporary directory, or takes
 /// `path` as it is when it is a directory.
-pub(crate) fn unpack(path: &Path) -> Result<Unpacked, ImportError> {
+pub(crate) fn unpack(path: &Path, limits: &Limits) -> Result<Unpacked, ImportError> {
     let io_err = |action, source| ImportError::Io { path: path.to_path_buf(), action, source };
     let meta = fs::metadata(path).map_err(|e| io_err("open", e))?;
     if meta.is_dir() {
@@ -37,13 +38,15 @@ pub(crate) fn unpack(path: &Path) -> Result<Unpacked, ImportError> {
         action: "resolve",
         source: e,
     })?;
-    extract(path, &dir)?;
+    extract(path, &dir, limits)?;
     Ok(Unpacked { dir, temp: Some(temp) })
 }
 
 /// Extracts every entry of the zip archive `path` below `dest`, refusing the
-/// whole archive if an entry would land outside `dest` or is a symbolic link.
-pub(crate) fn extract(path: &Path, dest: &Path) -> Result<(), ImportError> {
+/// whole archive if an entry would land outside `dest` or is a symbolic link,
+/// or if it exceeds `limits` (sizes counted while inflating, never trusted
+/// from the headers).
+pub(crate) fn extract(path: &Path, dest: &Path, limits: &Limits) -> Result<(), ImportError> {
     let mut file =
         File::open(path).map_err(|e| ImportError::Io { path: path.to_path_buf(), action: "open", source: e })?;
     let mut magic = [0u8; 4];
@@ -58,10 +61,20 @@ pub(crate) fn extract(path: &Path, dest: &Path) -> Result<(), ImportError> {
     }
     let bad = |reason: String| ImportError::BadZip { path: path.to_path_buf(), reason };
     let mut archive = zip::ZipArchive::new(file).map_err(|e| bad(e.to_string()))?;
+    let exceeded = |what: String, limit: String| ImportError::LimitExceeded { path: path.to_path_buf(), what, limit };
+    if archive.len() > limits.max_entries {
+        return Err(exceeded(
+            format!("the number of entries ({})", archive.len()),
+            format!("{} (Limits::max_entries)", limits.max_entries),
+        ));
+    }
     let mut buf = vec![0u8; 64 * 1024];
+    let mut total: u64 = 0;
     for i in 0..archive.len() {
         let mut entry = archive.by_index(i).map_err(|e| bad(format!("entry {i}: {e}")))?;
         let name = entry.name().to_owned();
+        let compressed = entry.compressed_size().max(1);
+        let is_description = name == "modelDescription.xml";
         if entry.is_symlink() {
             return Err(ImportError::UnsafeEntry {
                 path: path.to_path_buf(),
@@ -89,6 +102,7 @@ pub(crate) fn extract(path: &Path, dest: &Path) -> Result<(), ImportError> {
             fs::create_dir_all(parent).map_err(|e| io_err("create the folder of", e))?;
         }
         let mut out = File::create(&target).map_err(|e| io_err("create", e))?;
+        let mut written: u64 = 0;
         loop {
             // Read errors are the archive's fault (truncated data, bad CRC),
             // write errors the file system's.
@@ -98,6 +112,29 @@ pub(crate) fn extract(path: &Path, dest: &Path) -> Result<(), ImportError> {
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
                 Err(e) => return Err(bad(format!("entry '{name}': {e}"))),
             };
+            written += n as u64;
+            total += n as u64;
+            if total > limits.max_unpacked_bytes {
+                return Err(exceeded(
+                    format!("the unpacked size (more than {total} bytes at entry '{name}')"),
+                    format!("{} bytes (Limits::max_unpacked_bytes)", limits.max_unpacked_bytes),
+                ));
+            }
+            if written > limits.ratio_floor_bytes && written / compressed > limits.max_compression_ratio {
+                return Err(exceeded(
+                    format!(
+                        "the compression ratio of entry '{name}' (more than {written} bytes from {compressed}: {}:1)",
+                        written / compressed
+                    ),
+                    format!("{}:1 (Limits::max_compression_ratio)", limits.max_compression_ratio),
+                ));
+            }
+            if is_description && written > limits.max_model_description_bytes {
+                return Err(exceeded(
+                    format!("the size of modelDescription.xml (more than {written} bytes)"),
+                    format!("{} bytes (Limits::max_model_description_bytes)", limits.max_model_description_bytes),
+                ));
+            }
             out.write_all(&buf[..n]).map_err(|e| io_err("write", e))?;
         }
         out.flush().map_err(|e| io_err("write", e))?;

@@ -13,6 +13,7 @@ use quick_xml::encoding::Decoder;
 use quick_xml::events::{BytesStart, Event};
 
 use super::error::ImportError;
+use super::limits::Limits;
 
 /// The parts of an FMI 2.0 `modelDescription.xml` an importer needs.
 #[derive(Clone, Debug, PartialEq)]
@@ -281,6 +282,12 @@ impl ModelDescription {
 
     /// Parses the text of a `modelDescription.xml`; errors name `file`.
     pub fn parse_named(xml: &str, file: &Path) -> Result<Self, ImportError> {
+        Self::parse_limited(xml, file, &Limits::default())
+    }
+
+    /// [`ModelDescription::parse_named`] with bounds on the element nesting
+    /// depth and the attributes of one element.
+    pub fn parse_limited(xml: &str, file: &Path, limits: &Limits) -> Result<Self, ImportError> {
         let xml = xml.strip_prefix('\u{feff}').unwrap_or(xml);
         let mut reader = Reader::from_str(xml);
         let decoder = reader.decoder();
@@ -293,8 +300,14 @@ impl ModelDescription {
                 Err(e) => {
                     return Err(builder.ctx.xml_error(pos(reader.error_position()), e.to_string()));
                 }
-                Ok(Event::Start(e)) => builder.open(&e, start, false)?,
-                Ok(Event::Empty(e)) => builder.open(&e, start, true)?,
+                Ok(Event::Start(e)) => {
+                    bounded(&builder, &e, limits, start)?;
+                    builder.open(&e, start, false)?
+                }
+                Ok(Event::Empty(e)) => {
+                    bounded(&builder, &e, limits, start)?;
+                    builder.open(&e, start, true)?
+                }
                 Ok(Event::End(_)) => builder.close(start)?,
                 Ok(Event::Text(t)) => {
                     if builder.stack.is_empty() && !t.iter().all(u8::is_ascii_whitespace) {
@@ -565,6 +578,28 @@ struct Builder<'x> {
     names: HashSet<String>,
     pending: Option<PendingVariable>,
     outputs: Vec<PendingOutput>,
+}
+
+/// Refuses an element nested deeper, or with more attributes, than `limits` allow.
+fn bounded(builder: &Builder<'_>, e: &BytesStart<'_>, limits: &Limits, pos: usize) -> Result<(), ImportError> {
+    let exceeded = |what: String, limit: String| {
+        let (line, _) = builder.ctx.line_col(pos);
+        ImportError::LimitExceeded { path: builder.ctx.file.to_path_buf(), what: format!("line {line}: {what}"), limit }
+    };
+    if builder.stack.len() + 1 > limits.max_xml_depth {
+        return Err(exceeded(
+            format!("the element nesting depth ({})", builder.stack.len() + 1),
+            format!("{} (Limits::max_xml_depth)", limits.max_xml_depth),
+        ));
+    }
+    let n = e.attributes().with_checks(false).count();
+    if n > limits.max_xml_attributes {
+        return Err(exceeded(
+            format!("the number of attributes of <{}> ({n})", String::from_utf8_lossy(e.name().as_ref())),
+            format!("{} (Limits::max_xml_attributes)", limits.max_xml_attributes),
+        ));
+    }
+    Ok(())
 }
 
 /// Whether `name` may prefix C function names, as a modelIdentifier must (and

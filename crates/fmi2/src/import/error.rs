@@ -43,6 +43,16 @@ pub enum ImportError {
         /// Why it is refused.
         reason: &'static str,
     },
+    /// The archive or its modelDescription exceeds one of the importer's
+    /// [`Limits`](super::Limits); nothing of it was run.
+    LimitExceeded {
+        /// The archive or modelDescription file.
+        path: PathBuf,
+        /// What was measured, e.g. "the unpacked size".
+        what: String,
+        /// The limit, with the field of `Limits` that sets it.
+        limit: String,
+    },
     /// The archive or directory has no `modelDescription.xml` at its top level.
     NoModelDescription {
         /// The FMU.
@@ -183,6 +193,9 @@ impl fmt::Display for ImportError {
             }
             Self::UnsafeEntry { path, entry, reason } => {
                 write!(f, "'{}': refusing archive entry '{entry}': {reason}", path.display())
+            }
+            Self::LimitExceeded { path, what, limit } => {
+                write!(f, "'{}': refused: {what} exceeds the importer's limit of {limit}", path.display())
             }
             Self::NoModelDescription { path } => {
                 write!(f, "'{}' has no modelDescription.xml at its top level", path.display())

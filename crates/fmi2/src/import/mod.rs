@@ -29,6 +29,7 @@ mod description;
 mod error;
 pub mod functions;
 mod instance;
+mod limits;
 pub(crate) mod logger;
 pub mod probe;
 
@@ -47,6 +48,7 @@ pub use description::{
 pub use error::{CallError, Fmi2Ok, ImportError};
 pub use functions::Functions;
 pub use instance::{FmuState, Instance};
+pub use limits::Limits;
 pub use logger::{LOG_TARGET, LogMessage, MESSAGE_CAPACITY};
 
 /// The folder of `binaries/` for this platform, as named by FMI 2.0.
@@ -105,8 +107,15 @@ impl Fmu {
     /// removed when the last user drops) or an unpacked FMU directory, reads
     /// its modelDescription and loads its Co-Simulation library.
     pub fn open(path: impl AsRef<Path>) -> Result<Self, ImportError> {
+        Self::open_with(path, &Limits::default())
+    }
+
+    /// [`Fmu::open`] with explicit bounds on what the archive may make the
+    /// importer do before any of its code runs (unpacked size, entries,
+    /// compression ratio, modelDescription size, XML depth and attributes).
+    pub fn open_with(path: impl AsRef<Path>, limits: &Limits) -> Result<Self, ImportError> {
         let source = path.as_ref().to_path_buf();
-        let unpacked = archive::unpack(&source)?;
+        let unpacked = archive::unpack(&source, limits)?;
         let dir = unpacked.dir;
 
         let md_path = dir.join("modelDescription.xml");
@@ -115,6 +124,16 @@ impl Fmu {
         }
         // Errors name the file as seen from the user's path, not the temp dir.
         let md_name = source.join("modelDescription.xml");
+        let md_size = fs::metadata(&md_path)
+            .map_err(|e| ImportError::Io { path: md_name.clone(), action: "read", source: e })?
+            .len();
+        if md_size > limits.max_model_description_bytes {
+            return Err(ImportError::LimitExceeded {
+                path: md_name,
+                what: format!("its size ({md_size} bytes)"),
+                limit: format!("{} bytes (Limits::max_model_description_bytes)", limits.max_model_description_bytes),
+            });
+        }
         let bytes =
             fs::read(&md_path).map_err(|e| ImportError::Io { path: md_name.clone(), action: "read", source: e })?;
         let text = String::from_utf8(bytes).map_err(|e| {
@@ -126,7 +145,7 @@ impl Fmu {
                 message: "the file is not valid UTF-8".into(),
             }
         })?;
-        let description = ModelDescription::parse_named(&text, &md_name)?;
+        let description = ModelDescription::parse_limited(&text, &md_name, limits)?;
         let Some(cs) = &description.co_simulation else {
             return Err(ImportError::NoCoSimulation { file: md_name, model: description.model_name.clone() });
         };

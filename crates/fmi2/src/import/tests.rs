@@ -5,6 +5,7 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use super::Limits;
 use super::archive::{enclosed_path, extract, file_uri, unpack};
 use super::*;
 
@@ -309,7 +310,7 @@ fn zip_slip_is_refused() {
     for evil in ["../evil.txt", "a/../../evil.txt", "/tmp/fmi2-import-evil.txt", "..\\evil.txt"] {
         let p = d.path().join("slip.fmu");
         write_zip(&p, &[("modelDescription.xml", GOOD.as_bytes()), (evil, b"gotcha")]);
-        let e = extract(&p, &dest).unwrap_err();
+        let e = extract(&p, &dest, &Limits::default()).unwrap_err();
         assert!(matches!(&e, ImportError::UnsafeEntry { entry, .. } if entry == evil), "{evil}: {e:?}");
         assert!(e.to_string().contains("leaves the extraction directory"), "{e}");
         assert!(!d.path().join("evil.txt").exists());
@@ -343,7 +344,7 @@ fn unpacks_into_a_temporary_directory_removed_on_drop() {
         &p,
         &[("modelDescription.xml", GOOD.as_bytes()), ("resources/data/x.txt", b"42"), ("documentation/", b"")],
     );
-    let u = unpack(&p).unwrap();
+    let u = unpack(&p, &Limits::default()).unwrap();
     assert!(u.dir.is_absolute());
     assert_eq!(fs::read(u.dir.join("resources/data/x.txt")).unwrap(), b"42");
     assert!(u.dir.join("documentation").is_dir());
@@ -420,3 +421,107 @@ fn missing_symbol_is_named() {
 
 #[cfg(unix)]
 mod mock;
+
+// ------------------------------------------------ limits on hostile archives
+
+/// The files left in `dir` and below, with their sizes.
+fn files_below(dir: &Path) -> Vec<(PathBuf, u64)> {
+    let mut out = Vec::new();
+    for e in fs::read_dir(dir).unwrap() {
+        let e = e.unwrap();
+        if e.file_type().unwrap().is_dir() {
+            out.extend(files_below(&e.path()));
+        } else {
+            out.push((e.path(), e.metadata().unwrap().len()));
+        }
+    }
+    out
+}
+
+fn limit_error(e: &ImportError, needle: &str) {
+    assert!(matches!(e, ImportError::LimitExceeded { .. }), "{e:?}");
+    assert!(e.to_string().contains(needle), "{e}");
+}
+
+#[test]
+fn a_deflate_bomb_is_refused_while_inflating() {
+    let d = tmp();
+    let p = d.path().join("bomb.fmu");
+    // 256 MiB of zeros deflate to about 250 KiB: ratio ~1000:1.
+    let mut w = zip::ZipWriter::new(fs::File::create(&p).unwrap());
+    w.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+    w.write_all(GOOD.as_bytes()).unwrap();
+    w.start_file("resources/zeros.bin", zip::write::SimpleFileOptions::default()).unwrap();
+    let chunk = vec![0u8; 1 << 20];
+    for _ in 0..256 {
+        w.write_all(&chunk).unwrap();
+    }
+    w.finish().unwrap();
+    let archive_size = fs::metadata(&p).unwrap().len();
+    assert!(archive_size < 2 << 20, "the bomb is small: {archive_size} bytes");
+    let e = Fmu::open(&p).unwrap_err();
+    limit_error(&e, "compression ratio of entry 'resources/zeros.bin'");
+    assert!(e.to_string().contains("Limits::max_compression_ratio"), "{e}");
+    // Stopped once ratio × compressed size was inflated, not after 256 MiB:
+    // what a bomb can write is bounded by the ratio times the archive size.
+    let dest = d.path().join("out");
+    fs::create_dir(&dest).unwrap();
+    limit_error(&extract(&p, &dest, &Limits::default()).unwrap_err(), "compression ratio");
+    let written: u64 = files_below(&dest).iter().map(|(_, n)| n).sum();
+    let bound = Limits::default().max_compression_ratio * archive_size + (64 << 10);
+    assert!(written <= bound && written < 64 << 20, "{written} bytes written (bound {bound})");
+    // With a tighter total the unpacked size is what stops it.
+    let small = Limits { max_unpacked_bytes: 1 << 20, ..Limits::default() };
+    limit_error(&Fmu::open_with(&p, &small).unwrap_err(), "the unpacked size");
+}
+
+#[test]
+fn an_archive_of_100_000_entries_is_refused_before_extracting() {
+    let d = tmp();
+    let p = d.path().join("many.fmu");
+    let mut w = zip::ZipWriter::new(fs::File::create(&p).unwrap());
+    let stored = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    w.start_file("modelDescription.xml", stored).unwrap();
+    w.write_all(GOOD.as_bytes()).unwrap();
+    for i in 0..100_000 {
+        w.start_file(format!("resources/{i}"), stored).unwrap();
+    }
+    w.finish().unwrap();
+    let dest = d.path().join("out");
+    fs::create_dir(&dest).unwrap();
+    let e = extract(&p, &dest, &Limits::default()).unwrap_err();
+    limit_error(&e, "the number of entries (100001)");
+    assert!(files_below(&dest).is_empty(), "nothing was extracted");
+    // A caller who expects such archives can raise the limit.
+    let generous = Limits { max_entries: 200_000, ..Limits::default() };
+    extract(&p, &dest, &generous).unwrap();
+}
+
+#[test]
+fn a_deeply_nested_or_attribute_heavy_model_description_is_refused() {
+    let nested = GOOD.replace(
+        "<DefaultExperiment",
+        &format!(
+            "<VendorAnnotations>{}{}</VendorAnnotations><DefaultExperiment",
+            "<a>".repeat(100_000),
+            "</a>".repeat(100_000)
+        ),
+    );
+    let e = ModelDescription::parse(&nested).unwrap_err();
+    limit_error(&e, "the element nesting depth (65)");
+    assert!(e.to_string().contains("Limits::max_xml_depth"), "{e}");
+    let attrs: String = (0..10_000).map(|i| format!(" a{i}=\"x\"")).collect();
+    let heavy = GOOD.replace("<DefaultExperiment ", &format!("<DefaultExperiment{attrs} "));
+    limit_error(
+        &ModelDescription::parse(&heavy).unwrap_err(),
+        "the number of attributes of <DefaultExperiment> (10003)",
+    );
+    // Through Fmu::open, with a small modelDescription size limit.
+    let d = tmp();
+    let p = d.path().join("big.fmu");
+    write_zip(&p, &[("modelDescription.xml", GOOD.as_bytes())]);
+    let tiny = Limits { max_model_description_bytes: 100, ..Limits::default() };
+    limit_error(&Fmu::open_with(&p, &tiny).unwrap_err(), "modelDescription.xml");
+    // The untouched description still parses (the limits are not too tight).
+    ModelDescription::parse(GOOD).unwrap();
+}
