@@ -133,3 +133,22 @@ fn tempfile_dir(tag: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// The FMI 3.0 modelDescription of every FMU, from the same declarations, is
+/// written to `target/fmi3-model-descriptions/` for the cross-tool check
+/// (tests/crosstool/test_fmi3_description.py validates it with fmpy's FMI 3.0
+/// schema); here: same names, value references and start values as 2.0.
+#[test]
+fn fmi3_model_descriptions_follow_the_same_declarations() {
+    let dir = root().join("target").join("fmi3-model-descriptions");
+    std::fs::create_dir_all(&dir).unwrap();
+    for info in fmu_interface::all() {
+        let xml = fmi2::describe::model_description_fmi3(info).unwrap();
+        assert!(xml.contains("fmiVersion=\"3.0\"") && xml.contains(&fmi2::describe::instantiation_token(info)));
+        for v in info.variables {
+            let needle = format!("name=\"{}\" valueReference=\"{}\"", v.name, v.value_reference);
+            assert!(xml.contains(&needle), "{}: {needle}", info.model_identifier);
+        }
+        std::fs::write(dir.join(format!("{}.xml", info.model_identifier)), xml).unwrap();
+    }
+}

@@ -137,6 +137,33 @@ fn is_initial_unknown(v: &Variable) -> bool {
         || v.causality == Causality::CalculatedParameter
 }
 
+/// `<UnitDefinitions>`: the same in FMI 2.0 and 3.0.
+fn unit_definitions(w: &mut Xml, info: &ModelInfo) {
+    let used = units(info);
+    if !used.is_empty() {
+        w.start("UnitDefinitions", &[]);
+        for u in &used {
+            w.start("Unit", &[("name", u.name.into())]);
+            let mut base = Vec::new();
+            if u.s != 0 {
+                base.push(("s", u.s.to_string()));
+            }
+            if u.rad != 0 {
+                base.push(("rad", u.rad.to_string()));
+            }
+            if u.m() != 0 {
+                base.push(("m", u.m().to_string()));
+            }
+            w.empty("BaseUnit", &base);
+            if let Some((name, factor)) = u.display {
+                w.empty("DisplayUnit", &[("name", name.into()), ("factor", factor.to_string())]);
+            }
+            w.end("Unit");
+        }
+        w.end("UnitDefinitions");
+    }
+}
+
 /// The complete `modelDescription.xml` of a Co-Simulation FMU.
 pub fn model_description(info: &ModelInfo) -> Result<String, String> {
     info.check()?;
@@ -182,29 +209,7 @@ fn write(info: &ModelInfo, guid: Option<&str>) -> String {
             ("providesDirectionalDerivative", "false".into()),
         ],
     );
-    let used = units(info);
-    if !used.is_empty() {
-        w.start("UnitDefinitions", &[]);
-        for u in &used {
-            w.start("Unit", &[("name", u.name.into())]);
-            let mut base = Vec::new();
-            if u.s != 0 {
-                base.push(("s", u.s.to_string()));
-            }
-            if u.rad != 0 {
-                base.push(("rad", u.rad.to_string()));
-            }
-            if u.m() != 0 {
-                base.push(("m", u.m().to_string()));
-            }
-            w.empty("BaseUnit", &base);
-            if let Some((name, factor)) = u.display {
-                w.empty("DisplayUnit", &[("name", name.into()), ("factor", factor.to_string())]);
-            }
-            w.end("Unit");
-        }
-        w.end("UnitDefinitions");
-    }
+    unit_definitions(&mut w, info);
     w.start("LogCategories", &[]);
     for (name, description) in LOG_CATEGORIES {
         w.empty("Category", &[("name", name.into()), ("description", description.into())]);
@@ -297,6 +302,147 @@ fn write(info: &ModelInfo, guid: Option<&str>) -> String {
             w.empty("Unknown", &a);
         }
         w.end("InitialUnknowns");
+    }
+    w.end("ModelStructure");
+    w.end("fmiModelDescription");
+    let mut text = w.text;
+    text.push('\n');
+    text
+}
+
+/// The FMI 3.0 Co-Simulation `modelDescription.xml` of the same declarations
+/// (issue: FMI 3.0 twins): Float64 / Int32 / Boolean variables with the same
+/// names, value references, units, start values, ranges and descriptions;
+/// ModelStructure dependencies by value reference, as FMI 3.0 has them.
+/// FMI 3.0 wants value references unique across all types; refused otherwise.
+pub fn model_description_fmi3(info: &ModelInfo) -> Result<String, String> {
+    info.check()?;
+    for (i, a) in info.variables.iter().enumerate() {
+        if let Some(b) = info.variables[i + 1..].iter().find(|b| b.value_reference == a.value_reference) {
+            return Err(format!(
+                "FMI 3.0 needs value references unique across types: '{}' and '{}' share {}",
+                a.name, b.name, a.value_reference
+            ));
+        }
+    }
+    Ok(write_fmi3(info, Some(&instantiation_token(info))))
+}
+
+/// The FMI 3.0 `instantiationToken`: like [`guid`], a hash of the FMI 3.0
+/// modelDescription written without it.
+pub fn instantiation_token(info: &ModelInfo) -> String {
+    const NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6d1c_53a4_0b6e_4f0e_9a8e_2f3c_7b5d_1e93);
+    format!("{{{}}}", uuid::Uuid::new_v5(&NAMESPACE, write_fmi3(info, None).as_bytes()))
+}
+
+fn vr_list(deps: &[u32]) -> String {
+    let mut d = deps.to_vec();
+    d.sort_unstable();
+    d.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(" ")
+}
+
+fn write_fmi3(info: &ModelInfo, token: Option<&str>) -> String {
+    let mut w = Xml::new();
+    let mut root: Vec<(&str, String)> = vec![("fmiVersion", "3.0".into()), ("modelName", info.model_identifier.into())];
+    if let Some(t) = token {
+        root.push(("instantiationToken", t.into()));
+    }
+    root.extend([
+        ("description", info.description.into()),
+        ("author", info.author.into()),
+        ("version", info.version.into()),
+        ("generationTool", format!("helmsman fmi2 {}", env!("CARGO_PKG_VERSION"))),
+        ("variableNamingConvention", "flat".into()),
+    ]);
+    w.start("fmiModelDescription", &root);
+    let t = || "true".to_string();
+    let f = || "false".to_string();
+    w.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", info.model_identifier.into()),
+            ("needsExecutionTool", f()),
+            ("canBeInstantiatedOnlyOncePerProcess", f()),
+            ("canGetAndSetFMUState", t()),
+            ("canSerializeFMUState", t()),
+            ("providesDirectionalDerivatives", f()),
+            ("providesAdjointDerivatives", f()),
+            ("providesPerElementDependencies", f()),
+            ("canHandleVariableCommunicationStepSize", t()),
+            ("maxOutputDerivativeOrder", "0".into()),
+            ("providesIntermediateUpdate", f()),
+            ("canReturnEarlyAfterIntermediateUpdate", f()),
+            ("hasEventMode", f()),
+            ("providesEvaluateDiscreteStates", f()),
+        ],
+    );
+    unit_definitions(&mut w, info);
+    w.start("LogCategories", &[]);
+    for (name, description) in LOG_CATEGORIES {
+        w.empty("Category", &[("name", name.into()), ("description", description.into())]);
+    }
+    w.end("LogCategories");
+    let de = info.default_experiment;
+    w.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", de.start_time.to_string()),
+            ("stopTime", de.stop_time.to_string()),
+            ("stepSize", de.step_size.to_string()),
+        ],
+    );
+    w.start("ModelVariables", &[]);
+    for v in info.variables {
+        let mut a = vec![
+            ("name", v.name.to_string()),
+            ("valueReference", v.value_reference.to_string()),
+            ("description", v.description.to_string()),
+            ("causality", causality(v.causality).into()),
+            ("variability", variability(v.variability).into()),
+        ];
+        if let Some(init) = v.initial {
+            a.push(("initial", initial(init).into()));
+        }
+        let element = match v.kind {
+            Kind::Real { start, unit, min, max } => {
+                if let Some(u) = unit {
+                    a.push(("unit", u.name.to_string()));
+                    if let Some((d, _)) = u.display {
+                        a.push(("displayUnit", d.to_string()));
+                    }
+                }
+                a.extend(min.map(|x| ("min", x.to_string())));
+                a.extend(max.map(|x| ("max", x.to_string())));
+                a.extend(start.map(|x| ("start", x.to_string())));
+                "Float64"
+            }
+            Kind::Integer { start, min, max } => {
+                a.extend(min.map(|x| ("min", x.to_string())));
+                a.extend(max.map(|x| ("max", x.to_string())));
+                a.extend(start.map(|x| ("start", x.to_string())));
+                "Int32"
+            }
+            Kind::Boolean { start } => {
+                a.extend(start.map(|b| ("start", b.to_string())));
+                "Boolean"
+            }
+        };
+        w.empty(element, &a);
+    }
+    w.end("ModelVariables");
+    w.start("ModelStructure", &[]);
+    for v in info.variables.iter().filter(|v| v.causality == Causality::Output) {
+        w.empty(
+            "Output",
+            &[("valueReference", v.value_reference.to_string()), ("dependencies", vr_list(v.output_dependencies))],
+        );
+    }
+    for v in info.variables.iter().filter(|v| is_initial_unknown(v)) {
+        let mut a = vec![("valueReference", v.value_reference.to_string())];
+        if let Some(d) = v.initial_dependencies {
+            a.push(("dependencies", vr_list(d)));
+        }
+        w.empty("InitialUnknown", &a);
     }
     w.end("ModelStructure");
     w.end("fmiModelDescription");
