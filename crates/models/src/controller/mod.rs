@@ -8,8 +8,18 @@
 //! feedthrough δ_c(t_k) from the inputs at t_k and the internal state as of
 //! t_k; [`CourseController::step`] then advances the on-line tuning law (33)
 //! by forward Euler and shifts the support-vector history (eq. 48).
+//!
+//! Layout: each law is one function of `laws` (its equations cited by
+//! number); law 4's command filters and compensating signals are in
+//! `command_filter`; this module holds what the laws share: the parameters,
+//! the SVM terms, the tuning law (33), the output clamp and V1 (19).
+
+mod command_filter;
+mod laws;
 
 use crate::{clamp, finite, non_negative, positive};
+use command_filter::Bounded;
+use laws::{Command, Errors, SvmTerms};
 use serde::{Deserialize, Serialize};
 
 /// Control law selector (an Integer in the FMU interface).
@@ -111,39 +121,6 @@ pub struct ControllerParams {
     /// Law 4: weight w of the heading term in the Lyapunov function (C10); it
     /// scales the heading-error term of δ⁰ (C5). 1 is the paper's ½e².
     pub heading_weight: f64,
-}
-
-/// Law 4's bounded heading feedback s(x) = r_max·tanh(λx/r_max) (C1) and
-/// its potential V_e(x) = (1/λ)∫₀ˣ s (C10); λ = 0 is the limit s = 0,
-/// s/λ = x, V_e = ½x².
-#[derive(Clone, Copy, Debug)]
-struct Bounded {
-    lambda: f64,
-    r_max: f64,
-}
-
-impl Bounded {
-    fn with_limit(p: &ControllerParams, r_max: f64) -> Self {
-        Self { lambda: p.lambda, r_max }
-    }
-
-    fn s(&self, x: f64) -> f64 {
-        self.r_max * (self.lambda * x / self.r_max).tanh()
-    }
-
-    fn s_over_lambda(&self, x: f64) -> f64 {
-        if self.lambda == 0.0 { x } else { self.s(x) / self.lambda }
-    }
-
-    /// (r_max/λ)²·ln cosh(λx/r_max), computed without overflow.
-    fn potential(&self, x: f64) -> f64 {
-        if self.lambda == 0.0 {
-            return 0.5 * x * x;
-        }
-        let u = (self.lambda * x / self.r_max).abs();
-        let ln_cosh = u + (-2.0 * u).exp().ln_1p() - std::f64::consts::LN_2;
-        (self.r_max / self.lambda).powi(2) * ln_cosh
-    }
 }
 
 /// Number of support vectors of the dictionary (5 × 5 grid).
@@ -252,6 +229,12 @@ impl ControllerParams {
     /// short against the filter (1/ω_f) and the χ2 dynamics (T/c2).
     fn filter_step_limit(&self) -> f64 {
         FILTER_MAX_STEP.min(0.1 / self.filter_omega).min(0.1 * self.t / self.c2())
+    }
+
+    /// The Lyapunov function V1 = ½e² + ½T·ζ² + ½T_E·ξ² (19), plus
+    /// `heading_term`; law 4 passes w·V_e(ē) there, 0 for e and ζ̄ for ζ (C10).
+    fn v1(&self, heading_term: f64, e: f64, zeta: f64, xi: f64) -> f64 {
+        heading_term + 0.5 * e * e + 0.5 * self.t * zeta * zeta + 0.5 * self.t_e * xi * xi
     }
 }
 
@@ -406,148 +389,145 @@ impl CourseController {
         phi
     }
 
-    fn evaluate(&self, inp: &ControllerInputs) -> Evaluation {
+    /// The SVM terms at x = [e, ė] (the paper's support vectors x(k−1),
+    /// x(k−2), eq. 47–48) or at `kernel_at` = (r, ṙ_c) (the dictionary), and
+    /// φ of the paper's two support vectors for the tuning. The paper's case
+    /// stays scalar: it is the hot path of every tuning run.
+    fn svm_terms(&self, x: [f64; 2], kernel_at: [f64; 2]) -> (SvmTerms, [f64; 2]) {
         let p = &self.params;
-        let (psi_d, r_d, a_d) = (inp.heading_desired, inp.yaw_rate_desired, inp.yaw_accel_desired);
-        let (r, delta) = (inp.yaw_rate, inp.rudder_angle);
-        let e = psi_d - inp.heading; // (12)
-        let e_dot = r_d - r;
-        let f = 1.0 + p.alpha * r * r; // f(ψ, ψ') of (11)
-        let law4 = p.law == Law::SvmL2Filtered;
-        // Law 4 only: the limits cost a cubic solve, kept off the paper laws' path.
-        let r_max = if law4 { p.yaw_rate_command_limits().max_yaw_rate } else { f64::INFINITY };
-        let shape = Bounded::with_limit(p, r_max);
-        // (C1) unfiltered yaw-rate command r_d + λe; law 4 bounds the feedback
-        // part smoothly, r_d + s(e), so that a large course error asks for a
-        // turn the ship can make instead of winding up χ1.
-        let r_c0 = if law4 { r_d + shape.s(e) } else { r_d + p.lambda * e };
-        // Law 4's filters start at the measured rudder and yaw rate, χ at 0.
-        let (filter, chi) = if self.started {
-            (self.filter, self.chi)
-        } else {
-            ([clamp(delta, -p.filter_rudder_limit, p.filter_rudder_limit), 0.0, clamp(r, -r_max, r_max), 0.0], [0.0; 2])
-        };
-        // (14) ζ = ė + λe = r_c⁰ − r; law 4: ζ = r_c − r with the filtered r_c (C3).
-        let (zeta, r_c_dot) =
-            if law4 { (filter[2] - r, filter[3]) } else { (e_dot + p.lambda * e, a_d + p.lambda * e_dot) };
-
-        // (47), (48): x = [e, ė]; support vectors x(k−1), x(k−2), or the dictionary.
-        // The paper's case stays scalar: it is the hot path of every tuning run.
-        let x = [e, e_dot];
-        let mut phi2 = [0.0; 2];
-        let (sum_alpha, sum_beta) = if p.svm_dictionary {
-            if self.svm_active() {
-                let phi = self.dictionary_kernels(r, r_c_dot);
-                let dot = |h: &[f64; DICTIONARY_SIZE]| h.iter().zip(&phi).map(|(h, k)| h * k).sum::<f64>();
-                (dot(&self.h1), dot(&self.h2))
-            } else {
-                (0.0, 0.0)
+        if p.svm_dictionary {
+            if !self.svm_active() {
+                return (SvmTerms::default(), [0.0; 2]);
             }
-        } else {
-            let [x1, x2] = if self.started { self.history } else { [x, x] };
-            phi2 = [kernel(x1, x, p.sigma), kernel(x2, x, p.sigma)];
-            if self.svm_active() {
-                (self.h1[0] * phi2[0] + self.h1[1] * phi2[1], self.h2[0] * phi2[0] + self.h2[1] * phi2[1])
-            } else {
-                (0.0, 0.0)
-            }
-        };
-
-        let (mut err1, mut v1_errors, mut v_heading) = (zeta, (e, zeta), 0.0);
-        let (mut delta_filtered, mut chi_out) = (0.0, [0.0; 2]);
-
-        let (delta_d, xi, delta_c) = match p.law {
-            Law::SvmL2 => {
-                // (11) with u1 = Σα'k + λ1·T·ζ (30).
-                let u1 = sum_alpha + p.lambda1 * p.t * zeta;
-                let delta_d = (p.t * a_d + f * r_d + u1) / p.k;
-                let xi = delta_d - delta; // (13)
-                // (30) u2 = Σβ'k + λ2·T_E·ξ (printed: ζ); (16) δ_c = δ_d + u2.
-                let servo_err = if p.literal_zeta_in_command { zeta } else { xi };
-                let u2 = sum_beta + p.lambda2 * p.t_e * servo_err;
-                (delta_d, xi, delta_d + u2)
-            }
-            Law::Pd => {
-                // (50) with sign(K) so that it is negative feedback for K < 0.
-                let raw = p.k1 * e + p.k2 * e_dot;
-                let delta_c = if p.literal_pd_sign { raw } else { p.k.signum() * raw };
-                // No δ_d in PD: the command itself plays its part, so ξ is the servo lag.
-                (delta_c, delta_c - delta, delta_c)
-            }
-            Law::SvmIdc => {
-                // (51) u1 = Tλė − fė + e + (1/(4μ1²) + r2²)ζ − 2r2²λe + Σα'k + λ1Tζ.
-                let r2sq = p.r2 * p.r2;
-                let u1 = p.t * p.lambda * e_dot - f * e_dot + e + (1.0 / (4.0 * p.mu1 * p.mu1) + r2sq) * zeta
-                    - 2.0 * r2sq * p.lambda * e
-                    + sum_alpha
-                    + p.lambda1 * p.t * zeta;
-                let delta_d = (p.t * a_d + f * r_d + u1) / p.k; // (11)
-                let xi = delta_d - delta; // (13)
-                // (54) δ_c = δ_d + Kζ − ξ + Σβ'k + λ2·T_E·ξ. Printed variant: u2 of
-                // (51), Kζ − ζ + Σβ'k + λ2·T_E·ζ. Swapping only the λ2 term would
-                // cancel the −ξ against δ_d, leaving δ' ∝ (K + λ2·T_E)·ζ, an
-                // integrator of the wrong sign that diverges.
-                let servo_err = if p.literal_zeta_in_command { zeta } else { xi };
-                let delta_c = delta_d + p.k * zeta - servo_err + sum_beta + p.lambda2 * p.t_e * servo_err;
-                (delta_d, xi, delta_c)
-            }
-            Law::SvmL2Filtered => {
-                // (C4) compensated errors ē = e − χ1, ζ̄ = ζ − χ2.
-                let e_bar = e - chi[0];
-                let zeta_bar = zeta - chi[1];
-                // (C5) K·δ⁰ = T·ṙ_c + H(r) + Σα'k + c2·ζ + w·s(ē)/λ, H(r) = r + α·r³.
-                let h_r = r + p.alpha * r * r * r;
-                // The cross term w·s(ē)/λ cancels the heading stage's ē' = ζ̄ − s(ē) in V'.
-                let cross = p.heading_weight * shape.s_over_lambda(e_bar);
-                let delta_0 = (p.t * r_c_dot + h_r + sum_alpha + p.c2() * zeta + cross) / p.k;
-                // (C9) δ_c = δ + T_E·δ_f' + λ2·T_E·ξ + K·ζ̄ + Σβ'k, ξ = δ_f − δ.
-                let xi = filter[0] - delta;
-                let delta_c = delta + p.t_e * filter[1] + p.lambda2 * p.t_e * xi + p.k * zeta_bar + sum_beta;
-                err1 = zeta_bar;
-                v_heading = p.heading_weight * shape.potential(e_bar);
-                v1_errors = (0.0, zeta_bar);
-                delta_filtered = filter[0];
-                chi_out = chi;
-                (delta_0, xi, delta_c)
-            }
-        };
-        if p.law != Law::SvmL2Filtered {
-            delta_filtered = delta_d;
+            let phi = self.dictionary_kernels(kernel_at[0], kernel_at[1]);
+            let dot = |h: &[f64; DICTIONARY_SIZE]| h.iter().zip(&phi).map(|(h, k)| h * k).sum::<f64>();
+            return (SvmTerms { alpha: dot(&self.h1), beta: dot(&self.h2) }, [0.0; 2]);
         }
+        let [x1, x2] = if self.started { self.history } else { [x, x] };
+        let phi2 = [kernel(x1, x, p.sigma), kernel(x2, x, p.sigma)];
+        if !self.svm_active() {
+            return (SvmTerms::default(), phi2);
+        }
+        let terms = SvmTerms {
+            alpha: self.h1[0] * phi2[0] + self.h1[1] * phi2[1],
+            beta: self.h2[0] * phi2[0] + self.h2[1] * phi2[1],
+        };
+        (terms, phi2)
+    }
 
-        let rudder_command =
-            if p.command_limit_enabled { clamp(delta_c, -p.command_limit, p.command_limit) } else { delta_c };
-        let (h1, h2) =
-            if p.law == Law::Pd { ([0.0; 2], [0.0; 2]) } else { ([self.h1[0], self.h1[1]], [self.h2[0], self.h2[1]]) };
-        // (19); law 4: (C10) with the compensated errors and w·V_e(ē) for ½e².
-        let (ve, vz) = v1_errors;
-        let v1 = v_heading + 0.5 * ve * ve + 0.5 * p.t * vz * vz + 0.5 * p.t_e * xi * xi;
+    /// The law's evaluation at the inputs of t_k: one function per law.
+    fn evaluate(&self, inp: &ControllerInputs) -> Evaluation {
+        let law = self.params.law;
+        match law {
+            Law::SvmL2 => self.evaluate_paper_law(inp, laws::svm_l2),
+            Law::Pd => self.evaluate_paper_law(inp, |p, inp, err, _| laws::pd(p, inp, err)),
+            Law::SvmIdc => self.evaluate_paper_law(inp, laws::svm_idc),
+            Law::SvmL2Filtered => self.evaluate_filtered(inp),
+        }
+    }
+
+    /// e (12), ė and f (11) of a sample, with ζ given.
+    fn errors(&self, inp: &ControllerInputs, zeta: impl FnOnce(f64, f64) -> f64) -> Errors {
+        let r = inp.yaw_rate;
+        let e = inp.heading_desired - inp.heading;
+        let e_dot = inp.yaw_rate_desired - r;
+        Errors { e, e_dot, f: 1.0 + self.params.alpha * r * r, zeta: zeta(e, e_dot) }
+    }
+
+    /// Laws 1–3: ζ = ė + λe (14), the law, the output clamp and V1 (19).
+    fn evaluate_paper_law(
+        &self,
+        inp: &ControllerInputs,
+        law: impl FnOnce(&ControllerParams, &ControllerInputs, &Errors, SvmTerms) -> Command,
+    ) -> Evaluation {
+        let p = &self.params;
+        let err = self.errors(inp, |e, e_dot| e_dot + p.lambda * e);
+        let Errors { e, e_dot, zeta, .. } = err;
+        let r_c0 = inp.yaw_rate_desired + p.lambda * e;
+        // The dictionary's kernels sit at (r, ṙ_c), ṙ_c = a_d + λė.
+        let kernel_at = [inp.yaw_rate, inp.yaw_accel_desired + p.lambda * e_dot];
+        let (svm, phi2) = self.svm_terms([e, e_dot], kernel_at);
+        let cmd = law(p, inp, &err, svm);
+        // Laws 1–3 keep the filter state at its start values; it is unused.
+        let (filter, chi) =
+            if self.started { (self.filter, self.chi) } else { command_filter::start(p, inp, f64::INFINITY) };
         Evaluation {
-            out: ControllerOutputs {
-                rudder_command,
-                alpha1: h1[0],
-                alpha2: h1[1],
-                beta1: h2[0],
-                beta2: h2[1],
-                e,
-                zeta,
-                xi,
-                v1,
-                delta_d,
-                svm_term_alpha: sum_alpha,
-                svm_term_beta: sum_beta,
-                delta_filtered,
-                chi1: chi_out[0],
-                chi2: chi_out[1],
-                yaw_rate_command: if law4 { filter[2] } else { r_c0 },
-            },
-            x,
+            out: self.outputs_of(&err, svm, cmd, p.v1(0.0, e, zeta, cmd.xi), cmd.delta_d, [0.0; 2], r_c0),
+            x: [e, e_dot],
             phi2,
-            kernel_at: [r, r_c_dot],
-            err1,
+            kernel_at,
+            err1: zeta,
             filter,
             chi,
             r_c0,
+        }
+    }
+
+    /// Law 4: the yaw-rate command r_c⁰ = r_d + s(e) bounded smoothly (C1),
+    /// so that a large course error asks for a turn the ship can make instead
+    /// of winding up χ1; ζ = r_c − r with the filtered r_c (C3); the law
+    /// (C4, C5, C9); V of (C10) with the compensated errors and w·V_e(ē) for ½e².
+    fn evaluate_filtered(&self, inp: &ControllerInputs) -> Evaluation {
+        let p = &self.params;
+        // The limits cost a cubic solve, kept off the paper laws' path.
+        let r_max = p.yaw_rate_command_limits().max_yaw_rate;
+        let shape = Bounded::with_limit(p, r_max);
+        let (filter, chi) = if self.started { (self.filter, self.chi) } else { command_filter::start(p, inp, r_max) };
+        let err = self.errors(inp, |_, _| filter[2] - inp.yaw_rate);
+        let (e, e_dot) = (err.e, err.e_dot);
+        let r_c0 = inp.yaw_rate_desired + shape.s(e);
+        let kernel_at = [inp.yaw_rate, filter[3]];
+        let (svm, phi2) = self.svm_terms([e, e_dot], kernel_at);
+        let law = laws::svm_l2_filtered(p, inp, &err, svm, &shape, filter, chi);
+        let cmd = law.command;
+        let v = p.v1(law.heading_potential, 0.0, law.zeta_bar, cmd.xi);
+        Evaluation {
+            out: self.outputs_of(&err, svm, cmd, v, filter[0], chi, filter[2]),
+            x: [e, e_dot],
+            phi2,
+            kernel_at,
+            err1: law.zeta_bar,
+            filter,
+            chi,
+            r_c0,
+        }
+    }
+
+    /// The outputs of a sample: δ_c after the optional output clamp, the
+    /// Lagrangian factors in use (0 under PD) and the monitoring signals.
+    #[allow(clippy::too_many_arguments)]
+    fn outputs_of(
+        &self,
+        err: &Errors,
+        svm: SvmTerms,
+        cmd: Command,
+        v1: f64,
+        delta_filtered: f64,
+        chi: [f64; 2],
+        yaw_rate_command: f64,
+    ) -> ControllerOutputs {
+        let p = &self.params;
+        let rudder_command =
+            if p.command_limit_enabled { clamp(cmd.delta_c, -p.command_limit, p.command_limit) } else { cmd.delta_c };
+        let (h1, h2) =
+            if p.law == Law::Pd { ([0.0; 2], [0.0; 2]) } else { ([self.h1[0], self.h1[1]], [self.h2[0], self.h2[1]]) };
+        ControllerOutputs {
+            rudder_command,
+            alpha1: h1[0],
+            alpha2: h1[1],
+            beta1: h2[0],
+            beta2: h2[1],
+            e: err.e,
+            zeta: err.zeta,
+            xi: cmd.xi,
+            v1,
+            delta_d: cmd.delta_d,
+            svm_term_alpha: svm.alpha,
+            svm_term_beta: svm.beta,
+            delta_filtered,
+            chi1: chi[0],
+            chi2: chi[1],
+            yaw_rate_command,
         }
     }
 
@@ -579,39 +559,6 @@ impl CourseController {
             }
         }
         (h1, h2)
-    }
-
-    /// Law 4 between samples: the two command filters (C6) driven by the held
-    /// r_c⁰ and δ⁰, and the compensating signals (C7), forward Euler in sub-steps.
-    fn advance_filter(&self, ev: &Evaluation, ts: f64) -> ([f64; 4], [f64; 2]) {
-        let p = &self.params;
-        let (m, rate, w) = (p.filter_rudder_limit, p.filter_rudder_rate_limit, p.filter_omega);
-        let lim = p.yaw_rate_command_limits();
-        let delta_target = clamp(ev.out.delta_d, -m, m);
-        let r_target = clamp(ev.r_c0, -lim.max_yaw_rate, lim.max_yaw_rate);
-        let n = crate::substep_count(ts, p.filter_step_limit());
-        let hs = ts / n as f64;
-        let c2 = p.c2();
-        let shape = Bounded::with_limit(p, lim.max_yaw_rate);
-        let s_e = shape.s(ev.out.e);
-        let ([mut q1, mut q2, mut rc, mut rc_dot], [mut chi1, mut chi2]) = (ev.filter, ev.chi);
-        for _ in 0..n {
-            // (C6) critically damped, rate- and magnitude-limited:
-            // q' = q_dot, q_dot' = 2ω(S_R(½ω(S_M(q⁰) − q)) − q_dot).
-            let q2_target = clamp(0.5 * w * (delta_target - q1), -rate, rate);
-            let rc_dot_target = clamp(0.5 * w * (r_target - rc), -lim.max_yaw_accel, lim.max_yaw_accel);
-            // (C7) T·χ2' = −c2·χ2 − K(δ_f − δ⁰), χ1' = −(s(e) − s(e − χ1)) + χ2 − (r_c − r_c⁰)
-            // (−λ·χ1 + … where s is linear), with e held over the sample.
-            let chi2_dot = (-c2 * chi2 - p.k * (q1 - ev.out.delta_d)) / p.t;
-            let chi1_dot = -(s_e - shape.s(ev.out.e - chi1)) + chi2 - (rc - ev.r_c0);
-            q1 = clamp(q1 + hs * q2, -m, m);
-            q2 += hs * 2.0 * w * (q2_target - q2);
-            rc = clamp(rc + hs * rc_dot, -lim.max_yaw_rate, lim.max_yaw_rate);
-            rc_dot += hs * 2.0 * w * (rc_dot_target - rc_dot);
-            chi1 += hs * chi1_dot;
-            chi2 += hs * chi2_dot;
-        }
-        ([q1, q2, rc, rc_dot], [chi1, chi2])
     }
 
     /// δ_c(t_k) and the monitoring signals from the inputs at t_k and the
@@ -661,8 +608,11 @@ impl CourseController {
             (Weights::Paper(h1), Weights::Paper(h2))
         };
         let history = if self.started { [ev.x, self.history[0]] } else { [ev.x, ev.x] };
-        let (filter, chi) =
-            if p.law == Law::SvmL2Filtered { self.advance_filter(&ev, ts) } else { (ev.filter, ev.chi) };
+        let (filter, chi) = if p.law == Law::SvmL2Filtered {
+            command_filter::advance(p, ev.out.delta_d, ev.r_c0, ev.out.e, (ev.filter, ev.chi), ts)
+        } else {
+            (ev.filter, ev.chi)
+        };
         let all_finite =
             [h1.values(), h2.values(), history.as_flattened(), &filter, &chi].iter().all(|xs| finite_all(xs));
         if !all_finite {

@@ -1,0 +1,91 @@
+//! Law 4's command filters and compensating signals (docs/law4.md, eq. C1,
+//! C6, C7): the virtual controls r_c⁰ (yaw rate) and δ⁰ (rudder) pass
+//! critically damped filters limited in magnitude and rate, and χ1, χ2 carry
+//! what the limits removed, so that the errors the law and the tuning act on
+//! stay free of the saturation.
+
+use super::{ControllerInputs, ControllerParams};
+use crate::clamp;
+
+/// Law 4's bounded heading feedback s(x) = r_max·tanh(λx/r_max) (C1) and
+/// its potential V_e(x) = (1/λ)∫₀ˣ s (C10); λ = 0 is the limit s = 0,
+/// s/λ = x, V_e = ½x².
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Bounded {
+    lambda: f64,
+    r_max: f64,
+}
+
+impl Bounded {
+    /// s with the controller's λ and the yaw-rate limit `r_max`.
+    pub(super) fn with_limit(p: &ControllerParams, r_max: f64) -> Self {
+        Self { lambda: p.lambda, r_max }
+    }
+
+    /// s(x) (C1).
+    pub(super) fn s(&self, x: f64) -> f64 {
+        self.r_max * (self.lambda * x / self.r_max).tanh()
+    }
+
+    /// s(x)/λ, the cross term of (C5), finite at λ = 0.
+    pub(super) fn s_over_lambda(&self, x: f64) -> f64 {
+        if self.lambda == 0.0 { x } else { self.s(x) / self.lambda }
+    }
+
+    /// (r_max/λ)²·ln cosh(λx/r_max), computed without overflow.
+    pub(super) fn potential(&self, x: f64) -> f64 {
+        if self.lambda == 0.0 {
+            return 0.5 * x * x;
+        }
+        let u = (self.lambda * x / self.r_max).abs();
+        let ln_cosh = u + (-2.0 * u).exp().ln_1p() - std::f64::consts::LN_2;
+        (self.r_max / self.lambda).powi(2) * ln_cosh
+    }
+}
+
+/// The filter state [δ_f, δ_f', r_c, ṙ_c] and [χ1, χ2] before the first
+/// sample: at the measured rudder and yaw rate (inside the limits), at rest, χ = 0.
+pub(super) fn start(p: &ControllerParams, inp: &ControllerInputs, r_max: f64) -> ([f64; 4], [f64; 2]) {
+    let m = p.filter_rudder_limit;
+    ([clamp(inp.rudder_angle, -m, m), 0.0, clamp(inp.yaw_rate, -r_max, r_max), 0.0], [0.0; 2])
+}
+
+/// The filters (C6) driven over one sample `ts` by the held targets δ⁰ and
+/// r_c⁰, and the compensating signals (C7) with e held, by forward Euler in
+/// sub-steps short against the filter and the χ2 dynamics.
+pub(super) fn advance(
+    p: &ControllerParams,
+    delta_0: f64,
+    r_c0: f64,
+    e: f64,
+    (filter, chi): ([f64; 4], [f64; 2]),
+    ts: f64,
+) -> ([f64; 4], [f64; 2]) {
+    let (m, rate, w) = (p.filter_rudder_limit, p.filter_rudder_rate_limit, p.filter_omega);
+    let lim = p.yaw_rate_command_limits();
+    let delta_target = clamp(delta_0, -m, m);
+    let r_target = clamp(r_c0, -lim.max_yaw_rate, lim.max_yaw_rate);
+    let n = crate::substep_count(ts, p.filter_step_limit());
+    let hs = ts / n as f64;
+    let c2 = p.c2();
+    let shape = Bounded::with_limit(p, lim.max_yaw_rate);
+    let s_e = shape.s(e);
+    let ([mut q1, mut q2, mut rc, mut rc_dot], [mut chi1, mut chi2]) = (filter, chi);
+    for _ in 0..n {
+        // (C6) critically damped, rate- and magnitude-limited:
+        // q' = q_dot, q_dot' = 2ω(S_R(½ω(S_M(q⁰) − q)) − q_dot).
+        let q2_target = clamp(0.5 * w * (delta_target - q1), -rate, rate);
+        let rc_dot_target = clamp(0.5 * w * (r_target - rc), -lim.max_yaw_accel, lim.max_yaw_accel);
+        // (C7) T·χ2' = −c2·χ2 − K(δ_f − δ⁰), χ1' = −(s(e) − s(e − χ1)) + χ2 − (r_c − r_c⁰)
+        // (−λ·χ1 + … where s is linear), with e held over the sample.
+        let chi2_dot = (-c2 * chi2 - p.k * (q1 - delta_0)) / p.t;
+        let chi1_dot = -(s_e - shape.s(e - chi1)) + chi2 - (rc - r_c0);
+        q1 = clamp(q1 + hs * q2, -m, m);
+        q2 += hs * 2.0 * w * (q2_target - q2);
+        rc = clamp(rc + hs * rc_dot, -lim.max_yaw_rate, lim.max_yaw_rate);
+        rc_dot += hs * 2.0 * w * (rc_dot_target - rc_dot);
+        chi1 += hs * chi1_dot;
+        chi2 += hs * chi2_dot;
+    }
+    ([q1, q2, rc, rc_dot], [chi1, chi2])
+}
