@@ -12,7 +12,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::process::ExitCode;
 
-use models::{Law, Sample, Scenario, simulate_collect};
+use models::{ClosedLoopScenario, Law, Sample, simulate_collect};
 
 const USAGE: &str = "usage: closed_loop [--law 1|2|3|4] [--svm-enabled true|false] [--csv PATH]";
 
@@ -101,7 +101,7 @@ fn main() -> ExitCode {
         }
     };
 
-    let mut scenario = Scenario::paper();
+    let mut scenario = ClosedLoopScenario::paper();
     scenario.controller.law = args.law;
     scenario.controller.svm_enabled = args.svm_enabled;
     let (samples, m) = match simulate_collect(&scenario) {

@@ -39,12 +39,12 @@ use anyhow::{Context, Result, bail, ensure};
 use fmi2::import::{Causality, Fmu, Instance, VarKind};
 use helmsman::master::{FmuCache, System};
 use helmsman::scenario::Scenario;
+use models::units::DEG_TO_RAD;
 
 const TOOL: &str = "helmsman";
 const REL_TOL: f64 = 1e-4;
 /// At most this many reference rows (fmpy's cross-check report flags more than 1000).
 const MAX_ROWS: usize = 1000;
-const DEG: f64 = std::f64::consts::PI / 180.0;
 const MAX_CSV_BYTES: u64 = 1 << 20;
 
 /// Signals over time: `names[0]` is "time", `rows[i][0]` the time of row i.
@@ -189,16 +189,16 @@ fn ship_inputs() -> Table {
     let rudder = vec![
         (0.0, 0.0),
         (5.0, 0.0),
-        (10.0, 10.0 * DEG),
-        (40.0, 10.0 * DEG),
-        (40.0, -10.0 * DEG),
-        (80.0, -10.0 * DEG),
-        (90.0, 5.0 * DEG),
-        (120.0, 5.0 * DEG),
+        (10.0, 10.0 * DEG_TO_RAD),
+        (40.0, 10.0 * DEG_TO_RAD),
+        (40.0, -10.0 * DEG_TO_RAD),
+        (80.0, -10.0 * DEG_TO_RAD),
+        (90.0, 5.0 * DEG_TO_RAD),
+        (120.0, 5.0 * DEG_TO_RAD),
         (120.0, 0.0),
         (150.0, 0.0),
     ];
-    let disturbance = vec![(0.0, 0.0), (100.0, 0.0), (100.0, 0.5 * DEG), (110.0, 0.0), (150.0, 0.0)];
+    let disturbance = vec![(0.0, 0.0), (100.0, 0.0), (100.0, 0.5 * DEG_TO_RAD), (110.0, 0.0), (150.0, 0.0)];
     merge(&["rudder_command", "yaw_disturbance"], &[rudder, disturbance])
 }
 
@@ -207,10 +207,10 @@ fn mariner_inputs() -> Table {
     let rudder = vec![
         (0.0, 0.0),
         (10.0, 0.0),
-        (10.0, 10.0 * DEG),
-        (100.0, 10.0 * DEG),
-        (100.0, -10.0 * DEG),
-        (200.0, -10.0 * DEG),
+        (10.0, 10.0 * DEG_TO_RAD),
+        (100.0, 10.0 * DEG_TO_RAD),
+        (100.0, -10.0 * DEG_TO_RAD),
+        (200.0, -10.0 * DEG_TO_RAD),
         (220.0, 0.0),
         (300.0, 0.0),
     ];
@@ -223,10 +223,10 @@ fn reference_inputs() -> Table {
     let setpoint = vec![
         (0.0, 0.0),
         (20.0, 0.0),
-        (20.0, 30.0 * DEG),
-        (90.0, 30.0 * DEG),
-        (90.0, -15.0 * DEG),
-        (150.0, -15.0 * DEG),
+        (20.0, 30.0 * DEG_TO_RAD),
+        (90.0, 30.0 * DEG_TO_RAD),
+        (90.0, -15.0 * DEG_TO_RAD),
+        (150.0, -15.0 * DEG_TO_RAD),
     ];
     merge(&["heading_setpoint"], &[setpoint])
 }

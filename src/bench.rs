@@ -34,7 +34,7 @@ pub fn median_time(min_runs: usize, budget: Duration, mut f: impl FnMut() -> Res
 
 /// One in-process run of the paper scenario (models crate, no FMI).
 pub fn inprocess_closed_loop() -> Result<models::Metrics> {
-    models::simulate(&models::Scenario::paper(), |_| {}).map_err(|e| anyhow!(e))
+    models::simulate(&models::ClosedLoopScenario::paper(), |_| {}).map_err(|e| anyhow!(e))
 }
 
 /// The results of `helmsman bench`.

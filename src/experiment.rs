@@ -11,8 +11,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+use models::units::DEG_TO_RAD;
 use models::{
-    ControllerParams, Law, MarinerParams, MarinerShip, Metrics, NomotoShip, ReferenceMode, Sample, Scenario,
+    ClosedLoopScenario, ControllerParams, Law, MarinerParams, MarinerShip, Metrics, NomotoShip, ReferenceMode, Sample,
     simulate_plant,
 };
 use rand_chacha::ChaCha8Rng;
@@ -23,12 +24,10 @@ use serde::{Deserialize, Serialize};
 use crate::plot::{self, Panel, Series};
 use crate::pso::{self, Bound, PsoOptions};
 
-const DEG: f64 = std::f64::consts::PI / 180.0;
-
 /// Steering gear of the studies: ±35°, 2.3 °/s (the issue's "real steering gear").
-pub const GEAR_LIMIT: f64 = 35.0 * DEG;
+pub const GEAR_LIMIT: f64 = 35.0 * DEG_TO_RAD;
 /// Rudder rate limit of the studies (rad/s).
-pub const GEAR_RATE: f64 = 2.3 * DEG;
+pub const GEAR_RATE: f64 = 2.3 * DEG_TO_RAD;
 
 /// Mariner's identified cubic Nomoto model (`helmsman identify`, README).
 const MARINER_K: f64 = 0.10942;
@@ -233,9 +232,9 @@ pub fn controller(ship: Ship, law: i32) -> ControllerParams {
     c
 }
 
-fn course_scenario(ship: Ship, reference: Reference, c: ControllerParams, angle_deg: f64) -> Scenario {
-    let target = angle_deg * DEG;
-    let mut s = Scenario::paper();
+fn course_scenario(ship: Ship, reference: Reference, c: ControllerParams, angle_deg: f64) -> ClosedLoopScenario {
+    let target = angle_deg * DEG_TO_RAD;
+    let mut s = ClosedLoopScenario::paper();
     s.controller = c;
     s.heading_start = 0.0;
     s.heading_setpoint = target;
@@ -260,7 +259,7 @@ fn course_scenario(ship: Ship, reference: Reference, c: ControllerParams, angle_
 }
 
 /// Runs `s` on `ship` (gear on, no disturbance pulse), returning every sample.
-fn run_ship(ship: Ship, s: &Scenario) -> (Vec<Sample>, Result<Metrics, String>) {
+fn run_ship(ship: Ship, s: &ClosedLoopScenario) -> (Vec<Sample>, Result<Metrics, String>) {
     let mut samples = Vec::new();
     let res = match ship {
         Ship::Nomoto => {
@@ -296,15 +295,16 @@ pub fn course_change_with(
     let law = c.law.as_i32();
     let s = course_scenario(ship, reference, c, angle_deg);
     let (samples, res) = run_ship(ship, &s);
-    let target = angle_deg * DEG;
+    let target = angle_deg * DEG_TO_RAD;
     let t_end = samples.last().map_or(0.0, |x| x.time);
-    let overshoot = samples.iter().map(|x| x.heading - target).fold(0.0, f64::max) / DEG;
-    let last_out = samples.iter().filter(|x| (x.heading - target).abs() > DEG).map(|x| x.time).fold(0.0, f64::max);
+    let overshoot = samples.iter().map(|x| x.heading - target).fold(0.0, f64::max) / DEG_TO_RAD;
+    let last_out =
+        samples.iter().filter(|x| (x.heading - target).abs() > DEG_TO_RAD).map(|x| x.time).fold(0.0, f64::max);
     let tail = samples.iter().filter(|x| x.time >= t_end - 100.0).map(|x| x.heading);
     let (lo, hi) = tail.fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
-    let max_rudder = samples.iter().map(|x| x.rudder_angle.abs()).fold(0.0, f64::max) / DEG;
+    let max_rudder = samples.iter().map(|x| x.rudder_angle.abs()).fold(0.0, f64::max) / DEG_TO_RAD;
     let settle = (res.is_ok() && last_out < t_end - 100.0).then_some(last_out);
-    let tail_pp = if res.is_ok() { (hi - lo) / DEG } else { f64::INFINITY };
+    let tail_pp = if res.is_ok() { (hi - lo) / DEG_TO_RAD } else { f64::INFINITY };
     let completed = settle.is_some() && overshoot < 5.0 && tail_pp < 0.5;
     let cc = CourseChange {
         ship,
@@ -337,8 +337,8 @@ pub fn mismatches(seed: u64, cases: usize) -> Vec<Mismatch> {
 /// The Monte Carlo scenario: the paper's (harmonic ψ_d, 1.5 °/s pulse at
 /// 50 s, 150 s) with the gear on, started on the reference so that the RMSE
 /// measures tracking under mismatch rather than the initial 10° transient.
-pub fn mc_scenario(law: i32, svm: Svm, m: &Mismatch) -> Scenario {
-    let mut s = Scenario::paper();
+pub fn mc_scenario(law: i32, svm: Svm, m: &Mismatch) -> ClosedLoopScenario {
+    let mut s = ClosedLoopScenario::paper();
     s.heading_start = 0.0;
     s.yaw_rate_start = s.reference.amplitude * 2.0 * std::f64::consts::PI / s.reference.period;
     s.ship.c_r = m.c_r;
@@ -364,7 +364,7 @@ pub fn mc_scenario(law: i32, svm: Svm, m: &Mismatch) -> Scenario {
 /// Heading RMSE (deg) of one Monte Carlo run; infinite if it diverged.
 pub fn mc_run(law: i32, svm: Svm, m: &Mismatch) -> f64 {
     let s = mc_scenario(law, svm, m);
-    models::simulate(&s, |_| {}).map_or(f64::INFINITY, |x| x.heading_rmse / DEG)
+    models::simulate(&s, |_| {}).map_or(f64::INFINITY, |x| x.heading_rmse / DEG_TO_RAD)
 }
 
 fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -409,19 +409,19 @@ pub const MC_VARIANTS: [(i32, Svm); 13] = [
 /// and the controller's model off in every parameter.
 pub const HARD_CASE: Mismatch = Mismatch { k_factor: 0.8, t_factor: 1.2, alpha_factor: 1.2, c_r: -3.0 };
 
-fn yaw_rate_fitness(s: &Scenario) -> f64 {
+fn yaw_rate_fitness(s: &ClosedLoopScenario) -> f64 {
     models::simulate(s, |_| {}).map_or(f64::INFINITY, |m| m.yaw_rate_rmse)
 }
 
 /// The paper's design (law 1, paper SVM, paper scenario) at σ, ε1, ε2.
-fn paper_design(x: &[f64]) -> Scenario {
-    let mut s = Scenario::paper();
+fn paper_design(x: &[f64]) -> ClosedLoopScenario {
+    let mut s = ClosedLoopScenario::paper();
     (s.controller.sigma, s.controller.eps1, s.controller.eps2) = (x[0], x[1], x[2]);
     s
 }
 
 /// Law 4 with the dictionary on the hard mismatch case at σ, ε1, ε2.
-fn law4_design(x: &[f64]) -> Scenario {
+fn law4_design(x: &[f64]) -> ClosedLoopScenario {
     let mut s = mc_scenario(4, Svm::Dictionary, &HARD_CASE);
     (s.controller.sigma, s.controller.eps1, s.controller.eps2) = (x[0], x[1], x[2]);
     s
@@ -431,7 +431,7 @@ fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n).map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64)).collect()
 }
 
-fn landscape(design: &str, f: fn(&[f64]) -> Scenario, eps2: f64) -> Landscape {
+fn landscape(design: &str, f: fn(&[f64]) -> ClosedLoopScenario, eps2: f64) -> Landscape {
     let sigma = log_grid(0.05, 2.0, 7);
     let eps1 = log_grid(0.1, 30.0, 9);
     let fitness: Vec<Vec<f64>> =
@@ -443,7 +443,7 @@ fn landscape(design: &str, f: fn(&[f64]) -> Scenario, eps2: f64) -> Landscape {
 
 fn pso_rerun(
     design: &str,
-    f: fn(&[f64]) -> Scenario,
+    f: fn(&[f64]) -> ClosedLoopScenario,
     start: [f64; 3],
     bounds: &[Bound],
     seed: u64,
@@ -564,9 +564,9 @@ fn course_figure(dir: &Path, ship: Ship, reference: Reference, runs: &[(CourseCh
     let mut rudder = Vec::new();
     for law in 1..=4 {
         if let Some(s) = pick(law) {
-            let (t, y) = thin(s, |x| x.heading / DEG);
+            let (t, y) = thin(s, |x| x.heading / DEG_TO_RAD);
             heading.push(Series::new(format!("law {law}"), t, y));
-            let (t, y) = thin(s, |x| x.rudder_angle / DEG);
+            let (t, y) = thin(s, |x| x.rudder_angle / DEG_TO_RAD);
             rudder.push(Series::new(format!("law {law}"), t, y));
         }
     }
@@ -702,7 +702,7 @@ pub fn report(r: &Results) -> String {
     let _ = writeln!(
         o,
         "{} cases (seed {}): the controller's K, T, α are the ship's times factors drawn uniformly from [0.7, 1.3], \
-         the ship's c_r uniformly from [−3, 0]. Scenario: the paper's (harmonic ψ_d, 10° amplitude, 100 s period, \
+         the ship's c_r uniformly from [−3, 0]. ClosedLoopScenario: the paper's (harmonic ψ_d, 10° amplitude, 100 s period, \
          1.5 °/s pulse at 50–51 s, 150 s at 0.01 s) with the ±35°, 2.3 °/s gear, started on the reference (ψ(0) = 0, \
          r(0) = r_d(0)) so that the heading RMSE measures tracking under mismatch, not the initial transient.\n",
         r.mismatches.len(),

@@ -28,14 +28,13 @@ use std::str::FromStr;
 
 use anyhow::{Context, Result, anyhow, bail};
 use fmi2::import::{Fmu, Instance, VarKind};
+use models::units::DEG_TO_RAD;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::master::FmuCache;
 use crate::plot::{self, Panel, Series};
 use crate::scenario::{Scenario, Value};
-
-const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The instance name of the ship when it is given by `--fmu` (for `--set ship.x=…`).
 pub const SHIP_INSTANCE: &str = "ship";
@@ -66,7 +65,7 @@ impl Default for ShipSignals {
 
 /// A ship FMU with its parameter settings and signal names.
 #[derive(Clone)]
-pub struct Plant {
+pub struct ZigZagShip {
     fmu: Fmu,
     /// Where the FMU came from, for reports.
     pub label: String,
@@ -76,7 +75,7 @@ pub struct Plant {
     pub signals: ShipSignals,
 }
 
-impl Plant {
+impl ZigZagShip {
     /// The ship of `spec` (a model identifier in the FMU folder or a path to
     /// a `.fmu`) with these settings.
     pub fn new(
@@ -85,9 +84,9 @@ impl Plant {
         base_dir: Option<&Path>,
         parameters: Vec<(String, Value)>,
         signals: ShipSignals,
-    ) -> Result<Plant> {
+    ) -> Result<ZigZagShip> {
         let fmu = cache.get(spec, base_dir)?;
-        let plant = Plant { fmu, label: spec.to_string(), parameters, signals };
+        let plant = ZigZagShip { fmu, label: spec.to_string(), parameters, signals };
         plant.check()?;
         Ok(plant)
     }
@@ -96,7 +95,7 @@ impl Plant {
     /// the scenario's parameters of that instance, the input fed by
     /// `[signals] rudder_command` (else `rudder_command`) and the outputs
     /// named in `[signals]`.
-    pub fn from_scenario(cache: &mut FmuCache, scenario: &Scenario) -> Result<Plant> {
+    pub fn from_scenario(cache: &mut FmuCache, scenario: &Scenario) -> Result<ZigZagShip> {
         let (idx, heading) = scenario.split(&scenario.signals.heading).context("[signals] heading")?;
         let ship = scenario.fmus[idx].name.clone();
         let on_ship = |reference: &str, role: &str| -> Result<String> {
@@ -129,7 +128,7 @@ impl Plant {
             scenario.source.as_ref().map_or_else(|| "the built-in scenario".into(), |p| p.display().to_string())
         );
         let fmu = cache.get(&scenario.fmus[idx].fmu, scenario.base_dir.as_deref())?;
-        let plant = Plant { fmu, label, parameters, signals };
+        let plant = ZigZagShip { fmu, label, parameters, signals };
         plant.check()?;
         Ok(plant)
     }
@@ -194,7 +193,7 @@ impl Plant {
         for (name, value) in &self.parameters {
             self.apply(&mut inst, name, *value)?;
         }
-        let (delta, psi_s) = (z.rudder * DEG, z.heading * DEG);
+        let (delta, psi_s) = (z.rudder * DEG_TO_RAD, z.heading * DEG_TO_RAD);
         let mut side = 1.0;
         inst.set_real(&[vin], &[delta]).map_err(ctx)?;
         inst.exit_initialization_mode().map_err(ctx)?;
@@ -335,7 +334,7 @@ impl Record {
                 .filter(|(t, _)| **t >= w[0] && **t <= w[1])
                 .map(|(_, p)| dir * (p - psi0))
                 .fold(f64::NEG_INFINITY, f64::max);
-            out.push((peak - psi_s) / DEG);
+            out.push((peak - psi_s) / DEG_TO_RAD);
         }
         out
     }
@@ -344,7 +343,7 @@ impl Record {
 /// Which Nomoto model is fitted.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Model {
+pub enum FitModel {
     /// T·ṙ + r = K·(δ + δ₀).
     Linear,
     /// T·ṙ + r + α·r³ = K·(δ + δ₀).
@@ -365,10 +364,10 @@ pub struct Nomoto {
 }
 
 impl Nomoto {
-    fn theta(&self, model: Model) -> Vec<f64> {
+    fn theta(&self, model: FitModel) -> Vec<f64> {
         match model {
-            Model::Linear => vec![self.k, self.t, self.delta0],
-            Model::Cubic => vec![self.k, self.t, self.delta0, self.alpha],
+            FitModel::Linear => vec![self.k, self.t, self.delta0],
+            FitModel::Cubic => vec![self.k, self.t, self.delta0, self.alpha],
         }
     }
 
@@ -426,7 +425,7 @@ pub struct Fit {
     /// E.g. `10/10 + 20/20 cubic`.
     pub name: String,
     /// Which model.
-    pub model: Model,
+    pub model: FitModel,
     /// The zig-zags it was fitted to.
     pub records: Vec<String>,
     /// The parameters.
@@ -471,8 +470,8 @@ fn residuals(m: &Nomoto, records: &[&Record], idx: &[Vec<usize>], scale: &[f64])
 }
 
 /// Equation-error start: least squares of ṙ on (r, δ, 1[, r³]).
-fn equation_error_start(records: &[&Record], model: Model) -> Nomoto {
-    let cols = if model == Model::Cubic { 4 } else { 3 };
+fn equation_error_start(records: &[&Record], model: FitModel) -> Nomoto {
+    let cols = if model == FitModel::Cubic { 4 } else { 3 };
     let mut rows = Vec::new();
     let mut rhs = Vec::new();
     for rec in records {
@@ -503,7 +502,7 @@ fn equation_error_start(records: &[&Record], model: Model) -> Nomoto {
 
 /// Fits `model` to `records` by output-error least squares on the samples
 /// every `sample` seconds.
-pub fn fit(records: &[&Record], model: Model, sample: f64) -> Result<Fit> {
+pub fn fit(records: &[&Record], model: FitModel, sample: f64) -> Result<Fit> {
     if records.is_empty() {
         bail!("nothing to fit: no zig-zag record");
     }
@@ -586,15 +585,15 @@ pub fn fit(records: &[&Record], model: Model, sample: f64) -> Result<Fit> {
     }
     let labels: Vec<String> = records.iter().map(|r| r.zigzag.label()).collect();
     let kind = match model {
-        Model::Linear => "linear",
-        Model::Cubic => "cubic",
+        FitModel::Linear => "linear",
+        FitModel::Cubic => "cubic",
     };
     Ok(Fit {
         name: format!("{} {kind}", labels.join(" + ")),
         model,
         records: labels,
         nomoto,
-        delta0_deg: nomoto.delta0 / DEG,
+        delta0_deg: nomoto.delta0 / DEG_TO_RAD,
         k_over_t: nomoto.k / nomoto.t,
         rms_yaw_rate,
         rms_heading,
@@ -657,7 +656,7 @@ impl Report {
 }
 
 /// Runs the zig-zags on `plant` and fits the models.
-pub fn identify(plant: &Plant, settings: &Settings) -> Result<Report> {
+pub fn identify(plant: &ZigZagShip, settings: &Settings) -> Result<Report> {
     if settings.zigzags.is_empty() {
         bail!("no zig-zag to run");
     }
@@ -681,13 +680,13 @@ pub fn identify(plant: &Plant, settings: &Settings) -> Result<Report> {
     }
     let mut fits = Vec::new();
     for rec in &runs {
-        fits.push(fit(&[rec], Model::Linear, settings.sample)?);
+        fits.push(fit(&[rec], FitModel::Linear, settings.sample)?);
     }
     let all: Vec<&Record> = runs.iter().collect();
     if runs.len() > 1 {
-        fits.push(fit(&all, Model::Linear, settings.sample)?);
+        fits.push(fit(&all, FitModel::Linear, settings.sample)?);
     }
-    fits.push(fit(&all, Model::Cubic, settings.sample)?);
+    fits.push(fit(&all, FitModel::Cubic, settings.sample)?);
     Ok(Report {
         plant: plant.label.clone(),
         parameters: plant.parameters.iter().map(|(k, v)| (k.clone(), v.as_f64())).collect(),
@@ -715,8 +714,8 @@ pub fn table(report: &Report) -> String {
         "fit", "K [1/s]", "T [s]", "K/T [1/s²]", "δ0 [°]", "α [s²/rad²]", "RMS r error [°/s]", "RMS ψ error [°]"
     ));
     for f in &report.fits {
-        let r: Vec<String> = f.rms_yaw_rate.iter().map(|v| format!("{:.3}", v / DEG)).collect();
-        let p: Vec<String> = f.rms_heading.iter().map(|v| format!("{:.2}", v / DEG)).collect();
+        let r: Vec<String> = f.rms_yaw_rate.iter().map(|v| format!("{:.3}", v / DEG_TO_RAD)).collect();
+        let p: Vec<String> = f.rms_heading.iter().map(|v| format!("{:.2}", v / DEG_TO_RAD)).collect();
         s.push_str(&format!(
             "{:<24} {:>10.5} {:>9.2} {:>10.5} {:>8.2} {:>12} {:>24} {:>20}\n",
             f.name,
@@ -724,7 +723,7 @@ pub fn table(report: &Report) -> String {
             f.nomoto.t,
             f.k_over_t,
             f.delta0_deg,
-            if f.model == Model::Cubic { format!("{:.4e}", f.nomoto.alpha) } else { "-".into() },
+            if f.model == FitModel::Cubic { format!("{:.4e}", f.nomoto.alpha) } else { "-".into() },
             r.join(" / "),
             p.join(" / ")
         ));
@@ -802,7 +801,7 @@ pub fn run(a: IdentifyArgs, fmu_dir: &Path) -> Result<()> {
     let plant = match (&a.scenario, &a.fmu) {
         (Some(path), None) => {
             let scenario = Scenario::from_file(path)?;
-            let mut plant = Plant::from_scenario(&mut cache, &scenario)?;
+            let mut plant = ZigZagShip::from_scenario(&mut cache, &scenario)?;
             let ship = scenario.split(&scenario.signals.heading)?.0;
             let sets = parse_sets(&a.set, &scenario.fmus[ship].name)?;
             for (k, v) in sets {
@@ -819,7 +818,7 @@ pub fn run(a: IdentifyArgs, fmu_dir: &Path) -> Result<()> {
                 heading: a.heading.clone(),
                 rudder_angle: a.rudder_angle.clone(),
             };
-            Plant::new(&mut cache, spec, None, parse_sets(&a.set, SHIP_INSTANCE)?, signals)?
+            ZigZagShip::new(&mut cache, spec, None, parse_sets(&a.set, SHIP_INSTANCE)?, signals)?
         }
         (None, None) => bail!("identify needs --fmu PATH (or a model identifier) or --scenario FILE"),
         (Some(_), Some(_)) => bail!("give either --fmu or --scenario, not both"),
@@ -846,10 +845,14 @@ pub fn run(a: IdentifyArgs, fmu_dir: &Path) -> Result<()> {
             .iter()
             .map(|rec| {
                 let mut series =
-                    vec![Series::new("ship", rec.time.clone(), rec.yaw_rate.iter().map(|v| v / DEG).collect())];
+                    vec![Series::new("ship", rec.time.clone(), rec.yaw_rate.iter().map(|v| v / DEG_TO_RAD).collect())];
                 for f in report.fits.iter().filter(|f| f.records.contains(&rec.zigzag.label())) {
                     let (r, _) = f.nomoto.replay(rec);
-                    series.push(Series::new(f.name.clone(), rec.time.clone(), r.iter().map(|v| v / DEG).collect()));
+                    series.push(Series::new(
+                        f.name.clone(),
+                        rec.time.clone(),
+                        r.iter().map(|v| v / DEG_TO_RAD).collect(),
+                    ));
                 }
                 Panel::new(format!("zig-zag {}: yaw rate", rec.zigzag.label()), "time [s]", "[deg/s]", series)
             })

@@ -14,8 +14,7 @@ use helmsman::pso::PsoOptions;
 use helmsman::scenario::{Coupling, Scenario, Value};
 use helmsman::tune::{Fitness, Param, TuneSettings, tune};
 use models::Metrics;
-
-const DEG: f64 = 180.0 / std::f64::consts::PI;
+use models::units::RAD_TO_DEG;
 
 #[derive(Parser)]
 #[command(name = "helmsman", version, about = "Ship course-keeping co-simulation of FMI 2.0 FMUs, with PSO tuning")]
@@ -64,7 +63,7 @@ fn bench(a: BenchArgs, fmu_dir: &Path) -> Result<()> {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum Law {
+enum LawArg {
     /// 1: SVM + L2-gain.
     Svm,
     /// 2: PD.
@@ -75,13 +74,13 @@ enum Law {
     Filtered,
 }
 
-impl Law {
+impl LawArg {
     fn number(self) -> i64 {
         match self {
-            Law::Svm => 1,
-            Law::Pd => 2,
-            Law::Idc => 3,
-            Law::Filtered => 4,
+            LawArg::Svm => 1,
+            LawArg::Pd => 2,
+            LawArg::Idc => 3,
+            LawArg::Filtered => 4,
         }
     }
     fn label(n: i64) -> &'static str {
@@ -108,7 +107,7 @@ struct ScenarioArgs {
     scenario: Option<PathBuf>,
     /// Control law of the CourseController instance.
     #[arg(long, value_enum)]
-    law: Option<Law>,
+    law: Option<LawArg>,
     /// Set a parameter or start value: instance.variable=value (repeatable).
     #[arg(long = "set", value_name = "INSTANCE.VARIABLE=VALUE")]
     set: Vec<String>,
@@ -202,7 +201,7 @@ fn main() -> ExitCode {
 /// The scenario with --law, --set and --coupling applied.
 fn load_scenario(
     path: Option<&Path>,
-    law: Option<Law>,
+    law: Option<LawArg>,
     set: &[String],
     coupling: Option<CouplingArg>,
 ) -> Result<Scenario> {
@@ -239,8 +238,8 @@ fn print_metrics(label: &str, m: &Metrics) {
         m.yaw_rate_rmse,
         m.heading_rmse,
         m.heading_iae,
-        m.max_abs_rudder_command * DEG,
-        m.max_abs_rudder_angle * DEG,
+        m.max_abs_rudder_command * RAD_TO_DEG,
+        m.max_abs_rudder_angle * RAD_TO_DEG,
         m.rudder_command_total_variation
     );
 }
@@ -306,12 +305,27 @@ fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
         .instance_of("CourseController")
         .and_then(|c| scenario.parameters.get(&format!("{c}.law")))
         .map_or(1, |v| v.as_f64() as i64);
-    print_metrics(&format!("law {law} ({})", Law::label(law)), &metrics);
+    print_metrics(&format!("law {law} ({})", LawArg::label(law)), &metrics);
     if let Some(p) = &a.plot {
         let panels = vec![
-            Panel::new("Heading", "time [s]", "[deg]", vec![trace.series("ψ_d", 4, DEG), trace.series("ψ", 0, DEG)]),
-            Panel::new("Yaw rate", "time [s]", "[deg/s]", vec![trace.series("r_d", 5, DEG), trace.series("r", 1, DEG)]),
-            Panel::new("Rudder", "time [s]", "[deg]", vec![trace.series("δ_c", 3, DEG), trace.series("δ", 2, DEG)]),
+            Panel::new(
+                "Heading",
+                "time [s]",
+                "[deg]",
+                vec![trace.series("ψ_d", 4, RAD_TO_DEG), trace.series("ψ", 0, RAD_TO_DEG)],
+            ),
+            Panel::new(
+                "Yaw rate",
+                "time [s]",
+                "[deg/s]",
+                vec![trace.series("r_d", 5, RAD_TO_DEG), trace.series("r", 1, RAD_TO_DEG)],
+            ),
+            Panel::new(
+                "Rudder",
+                "time [s]",
+                "[deg]",
+                vec![trace.series("δ_c", 3, RAD_TO_DEG), trace.series("δ", 2, RAD_TO_DEG)],
+            ),
         ];
         plot::write_svg(p, "helmsman simulate", &panels, 1000, 260).map_err(|e| anyhow!(e))?;
         eprintln!("wrote {}", p.display());
@@ -425,19 +439,19 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
         let mut sys = System::new(&s, &mut cache, &extra)?;
         let mut trace = Trace::default();
         let m = sys.run(&[], |t, row| trace.push(t, row))?;
-        print_metrics(&format!("law {law} ({})", Law::label(law)), &m);
+        print_metrics(&format!("law {law} ({})", LawArg::label(law)), &m);
         let (rmse, dc) = SPEC[(law - 1) as usize];
         table.push_str(&format!(
             "| {law} {} | {:.6} | {:.5} | {:.4} | {:.2} | {:.2} | {:.4} | {rmse} ({:+.2} %) / {dc} ({:+.2} %) |\n",
-            Law::label(law),
+            LawArg::label(law),
             m.yaw_rate_rmse,
             m.heading_rmse,
             m.heading_iae,
-            m.max_abs_rudder_command * DEG,
-            m.max_abs_rudder_angle * DEG,
+            m.max_abs_rudder_command * RAD_TO_DEG,
+            m.max_abs_rudder_angle * RAD_TO_DEG,
             m.rudder_command_total_variation,
             100.0 * (m.yaw_rate_rmse / rmse - 1.0),
-            100.0 * (m.max_abs_rudder_command * DEG / dc - 1.0),
+            100.0 * (m.max_abs_rudder_command * RAD_TO_DEG / dc - 1.0),
         ));
         traces.push(trace);
     }
@@ -445,10 +459,10 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
     let per_law = |col: usize, scale: f64| -> Vec<Series> {
         traces.iter().zip(short).map(|(t, l)| t.series(l, col, scale)).collect()
     };
-    let mut heading = vec![traces[0].series("ψ_d", 4, DEG)];
-    heading.extend(per_law(0, DEG));
-    let mut yaw = vec![traces[0].series("r_d", 5, DEG)];
-    yaw.extend(per_law(1, DEG));
+    let mut heading = vec![traces[0].series("ψ_d", 4, RAD_TO_DEG)];
+    heading.extend(per_law(0, RAD_TO_DEG));
+    let mut yaw = vec![traces[0].series("r_d", 5, RAD_TO_DEG)];
+    yaw.extend(per_law(1, RAD_TO_DEG));
     let figures: Vec<(&str, &str, Vec<Panel>)> = vec![
         (
             "fig3_tracking.svg",
@@ -465,7 +479,7 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
                             Series::new(
                                 l,
                                 t.t.clone(),
-                                t.columns[4].iter().zip(&t.columns[0]).map(|(d, p)| (d - p) * DEG).collect(),
+                                t.columns[4].iter().zip(&t.columns[0]).map(|(d, p)| (d - p) * RAD_TO_DEG).collect(),
                             )
                         }))
                         .collect()
@@ -479,7 +493,12 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
                 .iter()
                 .zip(short)
                 .map(|(t, l)| {
-                    Panel::new(l.to_string(), "time [s]", "[deg]", vec![t.series("δ_c", 3, DEG), t.series("δ", 2, DEG)])
+                    Panel::new(
+                        l.to_string(),
+                        "time [s]",
+                        "[deg]",
+                        vec![t.series("δ_c", 3, RAD_TO_DEG), t.series("δ", 2, RAD_TO_DEG)],
+                    )
                 })
                 .collect(),
         ),

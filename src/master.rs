@@ -66,7 +66,7 @@ impl FmuCache {
 /// A resolved `instance.variable`, to set a value without name lookups.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Target {
-    unit: usize,
+    member: usize,
     vr: u32,
     kind: Base,
 }
@@ -78,22 +78,23 @@ enum Base {
     Boolean,
 }
 
-struct Unit {
+/// One FMU instance of the system, with its scenario name for messages.
+struct Member {
     name: String,
     instance: Instance,
 }
 
 /// One batched read of several outputs of one instance into value slots.
-struct Read {
-    unit: usize,
+struct ReadBatch {
+    member: usize,
     vrs: Vec<u32>,
     slots: Vec<usize>,
     buf: Vec<f64>,
 }
 
 /// One batched write of several inputs of one instance from value slots.
-struct Write {
-    unit: usize,
+struct WriteBatch {
+    member: usize,
     vrs: Vec<u32>,
     slots: Vec<usize>,
     buf: Vec<f64>,
@@ -101,21 +102,21 @@ struct Write {
 
 /// The reads, then the writes, of one dependency level.
 struct Level {
-    reads: Vec<Read>,
-    writes: Vec<Write>,
+    reads: Vec<ReadBatch>,
+    writes: Vec<WriteBatch>,
 }
 
 /// A co-simulation of connected FMU instances.
 pub struct System {
     scenario: Scenario,
-    units: Vec<Unit>,
+    members: Vec<Member>,
     levels: Vec<Level>,
     /// Reads of the recorded columns that no connection reads already.
-    record: Vec<Read>,
+    record: Vec<ReadBatch>,
     /// For each recorded column, its slot in `values` (a connection's slot when
     /// the propagation reads that output anyway, so it is not read twice).
     row_slots: Vec<usize>,
-    /// (unit, value reference) of each connection's source, by slot.
+    /// (member, value reference) of each connection's source, by slot.
     sources: Vec<(usize, u32)>,
     values: Vec<f64>,
     columns: Vec<String>,
@@ -132,7 +133,7 @@ fn base_of(kind: &VarKind) -> Option<Base> {
     }
 }
 
-/// Groups (unit, vr, slot) triples into one batch per unit, keeping first-seen order.
+/// Groups (member, vr, slot) triples into one batch per member, keeping first-seen order.
 fn batches(items: &[(usize, u32, usize)]) -> Vec<(usize, Vec<u32>, Vec<usize>)> {
     let mut out: Vec<(usize, Vec<u32>, Vec<usize>)> = Vec::new();
     for &(u, vr, slot) in items {
@@ -160,17 +161,17 @@ impl System {
 
     fn build(scenario: &Scenario, cache: &mut FmuCache, extra_columns: &[String]) -> Result<System> {
         scenario.check()?;
-        let mut units = Vec::new();
+        let mut members = Vec::new();
         for entry in &scenario.fmus {
             let fmu = cache.get(&entry.fmu, scenario.base_dir.as_deref())?;
             let instance = fmu
                 .instantiate(&entry.name, false)
                 .with_context(|| format!("cannot instantiate '{}' ({})", entry.name, entry.fmu))?;
-            units.push(Unit { name: entry.name.clone(), instance });
+            members.push(Member { name: entry.name.clone(), instance });
         }
         let mut sys = System {
             scenario: scenario.clone(),
-            units,
+            members,
             levels: Vec::new(),
             record: Vec::new(),
             row_slots: Vec::new(),
@@ -197,13 +198,13 @@ impl System {
             // A propagated output holds its final value at t_k in both couplings
             // (Gauss-Seidel reads it after everything it depends on is set;
             // Jacobi reads all outputs before setting any input).
-            match sys.sources.iter().position(|s| *s == (t.unit, t.vr)) {
+            match sys.sources.iter().position(|s| *s == (t.member, t.vr)) {
                 Some(slot) => sys.row_slots.push(slot),
                 None => {
-                    let slot = match items.iter().find(|(u, v, _)| (*u, *v) == (t.unit, t.vr)) {
+                    let slot = match items.iter().find(|(u, v, _)| (*u, *v) == (t.member, t.vr)) {
                         Some((_, _, slot)) => *slot,
                         None => {
-                            items.push((t.unit, t.vr, sys.values.len()));
+                            items.push((t.member, t.vr, sys.values.len()));
                             sys.values.push(0.0);
                             sys.values.len() - 1
                         }
@@ -214,7 +215,7 @@ impl System {
         }
         sys.record = batches(&items)
             .into_iter()
-            .map(|(unit, vrs, slots)| Read { unit, buf: vec![0.0; vrs.len()], vrs, slots })
+            .map(|(member, vrs, slots)| ReadBatch { member, buf: vec![0.0; vrs.len()], vrs, slots })
             .collect();
         sys.columns = scenario
             .signals
@@ -239,12 +240,12 @@ impl System {
     /// Resolves `instance.variable` to a [`Target`], with a clear error for an
     /// unknown instance or variable.
     pub fn resolve(&self, reference: &str) -> Result<Target> {
-        let (unit, var) = self.scenario.split(reference)?;
-        let md = self.units[unit].instance.model_description();
+        let (member, var) = self.scenario.split(reference)?;
+        let md = self.members[member].instance.model_description();
         let v = md.variable(var).map_err(|e| anyhow!("'{reference}': {e}"))?;
         let kind =
             base_of(&v.kind).ok_or_else(|| anyhow!("'{reference}' is a String variable, which is not supported"))?;
-        Ok(Target { unit, vr: v.value_reference, kind })
+        Ok(Target { member, vr: v.value_reference, kind })
     }
 
     fn check_value(&self, t: Target, value: Value, name: &str) -> Result<()> {
@@ -259,7 +260,7 @@ impl System {
     }
 
     fn apply(&mut self, t: Target, value: Value, name: &str) -> Result<()> {
-        let inst = &mut self.units[t.unit].instance;
+        let inst = &mut self.members[t.member].instance;
         let r = match t.kind {
             Base::Real => inst.set_real(&[t.vr], &[value.as_f64()]),
             Base::Integer => inst.set_integer(&[t.vr], &[value.as_f64() as i32]),
@@ -277,8 +278,8 @@ impl System {
         for c in &conns {
             let from = self.resolve(&c.from).context("in a [[connection]]")?;
             let to = self.resolve(&c.to).context("in a [[connection]]")?;
-            let md_from = self.units[from.unit].instance.model_description();
-            let md_to = self.units[to.unit].instance.model_description();
+            let md_from = self.members[from.member].instance.model_description();
+            let md_to = self.members[to.member].instance.model_description();
             let vf =
                 md_from.variables.iter().find(|v| v.value_reference == from.vr && base_of(&v.kind) == Some(from.kind));
             let vt = md_to.variables.iter().find(|v| v.value_reference == to.vr && base_of(&v.kind) == Some(to.kind));
@@ -293,13 +294,13 @@ impl System {
             }
             ends.push((from, to));
         }
-        self.sources = ends.iter().map(|(f, _)| (f.unit, f.vr)).collect();
+        self.sources = ends.iter().map(|(f, _)| (f.member, f.vr)).collect();
         // Which inputs each connection's source output depends on.
         let depends = |sys: &System, from: Target, input: Target| -> bool {
-            if from.unit != input.unit {
+            if from.member != input.member {
                 return false;
             }
-            let md = sys.units[from.unit].instance.model_description();
+            let md = sys.members[from.member].instance.model_description();
             match md.outputs.iter().find(|o| o.value_reference == from.vr) {
                 Some(o) => o.dependencies.as_ref().is_none_or(|d| d.iter().any(|d| d.value_reference == input.vr)),
                 None => true,
@@ -333,26 +334,26 @@ impl System {
         let depth = level.iter().copied().max().map_or(0, |m| m + 1);
         for l in 0..depth {
             let reads: Vec<(usize, u32, usize)> =
-                (0..n).filter(|i| level[*i] == l).map(|i| (ends[i].0.unit, ends[i].0.vr, i)).collect();
+                (0..n).filter(|i| level[*i] == l).map(|i| (ends[i].0.member, ends[i].0.vr, i)).collect();
             let writes: Vec<(usize, u32, usize)> =
-                (0..n).filter(|i| level[*i] == l).map(|i| (ends[i].1.unit, ends[i].1.vr, i)).collect();
+                (0..n).filter(|i| level[*i] == l).map(|i| (ends[i].1.member, ends[i].1.vr, i)).collect();
             self.levels.push(Level {
                 reads: batches(&reads)
                     .into_iter()
-                    .map(|(unit, vrs, slots)| Read { unit, buf: vec![0.0; vrs.len()], vrs, slots })
+                    .map(|(member, vrs, slots)| ReadBatch { member, buf: vec![0.0; vrs.len()], vrs, slots })
                     .collect(),
                 writes: batches(&writes)
                     .into_iter()
-                    .map(|(unit, vrs, slots)| Write { unit, buf: vec![0.0; vrs.len()], vrs, slots })
+                    .map(|(member, vrs, slots)| WriteBatch { member, buf: vec![0.0; vrs.len()], vrs, slots })
                     .collect(),
             });
         }
         Ok(())
     }
 
-    fn read(units: &mut [Unit], values: &mut [f64], reads: &mut [Read]) -> Result<()> {
+    fn read(members: &mut [Member], values: &mut [f64], reads: &mut [ReadBatch]) -> Result<()> {
         for r in reads {
-            let u = &mut units[r.unit];
+            let u = &mut members[r.member];
             u.instance.get_real(&r.vrs, &mut r.buf).map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
             for (slot, v) in r.slots.iter().zip(&r.buf) {
                 values[*slot] = *v;
@@ -361,12 +362,12 @@ impl System {
         Ok(())
     }
 
-    fn write(units: &mut [Unit], values: &[f64], writes: &mut [Write]) -> Result<()> {
+    fn write(members: &mut [Member], values: &[f64], writes: &mut [WriteBatch]) -> Result<()> {
         for w in writes {
             for (b, slot) in w.buf.iter_mut().zip(&w.slots) {
                 *b = values[*slot];
             }
-            let u = &mut units[w.unit];
+            let u = &mut members[w.member];
             u.instance.set_real(&w.vrs, &w.buf).map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
         }
         Ok(())
@@ -375,8 +376,8 @@ impl System {
     /// Passes outputs to inputs at the current communication point.
     fn propagate(&mut self) -> Result<()> {
         for level in &mut self.levels {
-            Self::read(&mut self.units, &mut self.values, &mut level.reads)?;
-            Self::write(&mut self.units, &self.values, &mut level.writes)?;
+            Self::read(&mut self.members, &mut self.values, &mut level.reads)?;
+            Self::write(&mut self.members, &self.values, &mut level.writes)?;
         }
         Ok(())
     }
@@ -388,12 +389,12 @@ impl System {
         let sim = self.scenario.simulation.clone();
         let n = sim.steps()?;
         if self.runs > 0 {
-            for u in &mut self.units {
+            for u in &mut self.members {
                 u.instance.reset().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
             }
         }
         self.runs += 1;
-        for u in &mut self.units {
+        for u in &mut self.members {
             let name = &u.name;
             u.instance
                 .setup_experiment(None, sim.start, Some(sim.stop))
@@ -406,16 +407,16 @@ impl System {
         applied?;
         for (t, v) in overrides {
             self.check_value(*t, *v, "override")?;
-            let name = format!("{}.vr{}", self.units[t.unit].name, t.vr);
+            let name = format!("{}.vr{}", self.members[t.member].name, t.vr);
             self.apply(*t, *v, &name)?;
         }
-        for u in &mut self.units {
+        for u in &mut self.members {
             u.instance.exit_initialization_mode().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
         }
         if sim.coupling == Coupling::Jacobi {
             // Settle the connections at t0 as libcosim does (one sweep per FMU),
             // so the first step already sees δ_c(t0) of the initial state.
-            for _ in 0..self.units.len() {
+            for _ in 0..self.members.len() {
                 self.propagate()?;
             }
         }
@@ -427,11 +428,11 @@ impl System {
             // Jacobi records what was passed on (outputs before this point's
             // inputs are set); Gauss-Seidel records the settled values.
             if sim.coupling == Coupling::Jacobi {
-                Self::read(&mut self.units, &mut self.values, &mut self.record)?;
+                Self::read(&mut self.members, &mut self.values, &mut self.record)?;
                 self.propagate()?;
             } else {
                 self.propagate()?;
-                Self::read(&mut self.units, &mut self.values, &mut self.record)?;
+                Self::read(&mut self.members, &mut self.values, &mut self.record)?;
             }
             for (r, slot) in row.iter_mut().zip(&self.row_slots) {
                 *r = self.values[*slot];
@@ -450,13 +451,13 @@ impl System {
             if k == n {
                 break;
             }
-            for u in &mut self.units {
+            for u in &mut self.members {
                 u.instance
                     .do_step(t, sim.step, true)
                     .map_err(|e| anyhow!("instance '{}' at t = {t} s: {e}", u.name))?;
             }
         }
-        for u in &mut self.units {
+        for u in &mut self.members {
             u.instance.terminate().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
         }
         Ok(metrics.finish())

@@ -4,8 +4,8 @@
 //! CourseController on this ship.
 
 use fmi2::import::{Fmu, Instance};
+use models::units::DEG_TO_RAD;
 
-const DEG: f64 = std::f64::consts::PI / 180.0;
 /// Communication step of the manoeuvres: the reference results' RK4 step.
 const H: f64 = 0.05;
 
@@ -59,7 +59,7 @@ fn zigzag(delta: f64, psi_s: f64, first: f64, reversals: usize) -> ZigZagResult 
     let v = Vrs::of(&fmu);
     let mut i = mariner(&fmu);
     let mut side = first; // the side the current rudder turns the ship to
-    i.set_real(&[v.cmd], &[side * delta * DEG]).unwrap();
+    i.set_real(&[v.cmd], &[side * delta * DEG_TO_RAD]).unwrap();
     let (mut t, mut psi) = (0.0, 0.0);
     let mut out = ZigZagResult { overshoots: Vec::new(), reversals: Vec::new() };
     let mut peak = f64::NEG_INFINITY; // of (previous side)·ψ after a reversal
@@ -67,7 +67,7 @@ fn zigzag(delta: f64, psi_s: f64, first: f64, reversals: usize) -> ZigZagResult 
     while out.overshoots.len() < reversals {
         i.update_fmu_state(&mut state).unwrap();
         i.do_step(t, H, true).unwrap();
-        let next = get(&mut i, v.heading) / DEG;
+        let next = get(&mut i, v.heading) / DEG_TO_RAD;
         if side * next >= psi_s && side * psi < psi_s {
             let f = (psi_s - side * psi) / (side * next - side * psi);
             i.set_fmu_state(&state).unwrap();
@@ -75,14 +75,14 @@ fn zigzag(delta: f64, psi_s: f64, first: f64, reversals: usize) -> ZigZagResult 
                 i.do_step(t, f * H, true).unwrap();
             }
             t += f * H;
-            psi = get(&mut i, v.heading) / DEG;
+            psi = get(&mut i, v.heading) / DEG_TO_RAD;
             if !out.reversals.is_empty() {
                 out.overshoots.push(peak - psi_s);
             }
             out.reversals.push(t);
             side = -side;
             peak = f64::NEG_INFINITY;
-            i.set_real(&[v.cmd], &[side * delta * DEG]).unwrap();
+            i.set_real(&[v.cmd], &[side * delta * DEG_TO_RAD]).unwrap();
             continue;
         }
         t += H;
@@ -131,14 +131,14 @@ fn turning_circle_matches_the_specification() {
         let fmu = open("MarinerShip");
         let v = Vrs::of(&fmu);
         let mut i = mariner(&fmu);
-        i.set_real(&[v.cmd], &[side * 35.0 * DEG]).unwrap();
+        i.set_real(&[v.cmd], &[side * 35.0 * DEG_TO_RAD]).unwrap();
         let mut prev = (0.0, 0.0, 0.0);
         let (mut at90, mut at180) = (None, None);
         let mut t = 0.0;
         while at180.is_none() {
             i.do_step(t, H, true).unwrap();
             t += H;
-            let next = (side * get(&mut i, v.heading) / DEG, get(&mut i, v.north), side * get(&mut i, v.east));
+            let next = (side * get(&mut i, v.heading) / DEG_TO_RAD, get(&mut i, v.north), side * get(&mut i, v.east));
             if prev.0 < 90.0 && next.0 >= 90.0 {
                 at90 = Some((at_crossing(prev, next, 90.0), t));
             }
@@ -164,14 +164,14 @@ fn turning_circle_matches_the_specification() {
 
 // ---------------------------------------------------------------- identification
 
-use helmsman::identify::{self, Model, Plant, Settings, ShipSignals, ZigZag};
+use helmsman::identify::{self, FitModel, Settings, ShipSignals, ZigZag, ZigZagShip};
 use helmsman::master::FmuCache;
 use helmsman::scenario::Value;
 
-fn plant(id: &str, parameters: &[(&str, f64)]) -> Plant {
+fn plant(id: &str, parameters: &[(&str, f64)]) -> ZigZagShip {
     let mut cache = FmuCache::new(helmsman::fmus::dir());
     let params = parameters.iter().map(|(k, v)| (k.to_string(), Value::Real(*v))).collect();
-    Plant::new(&mut cache, id, None, params, ShipSignals::default()).unwrap()
+    ZigZagShip::new(&mut cache, id, None, params, ShipSignals::default()).unwrap()
 }
 
 fn rel(got: f64, want: f64) -> f64 {
@@ -198,7 +198,7 @@ fn identify_recovers_k_and_t_of_the_linear_nomoto_ship() {
             n.k,
             n.t
         );
-        assert!(n.delta0.abs() < 0.01 * DEG && n.alpha < 1.0, "{}: δ0 = {}, α = {}", f.name, n.delta0, n.alpha);
+        assert!(n.delta0.abs() < 0.01 * DEG_TO_RAD && n.alpha < 1.0, "{}: δ0 = {}, α = {}", f.name, n.delta0, n.alpha);
     }
 }
 
@@ -207,7 +207,7 @@ fn identify_recovers_k_t_and_alpha_of_the_cubic_nomoto_ship() {
     let report = identify::identify(&plant("NomotoShip", &NOMOTO_AS_FIT_MODEL), &Settings::default()).unwrap();
     print!("{}", identify::table(&report));
     let n = report.cubic().nomoto;
-    assert_eq!(report.cubic().model, Model::Cubic);
+    assert_eq!(report.cubic().model, FitModel::Cubic);
     assert!(rel(n.k, -0.95) < 0.02 && rel(n.t, 10.31) < 0.02, "K = {}, T = {} (truth −0.95, 10.31)", n.k, n.t);
     assert!(rel(n.alpha, 81.75) < 0.05, "α = {} (truth 81.75)", n.alpha);
     // The rudder-to-yaw sign was found from the first swing (K < 0).
@@ -225,7 +225,7 @@ fn identify_gives_the_mariner_fits_of_the_specification() {
         let n = report.fit(name).unwrap_or_else(|| panic!("no fit {name}")).nomoto;
         assert!(rel(n.k, k) < 0.05, "{name}: K = {} vs {k}", n.k);
         assert!(rel(n.t, t) < 0.15, "{name}: T = {} vs {t}", n.t);
-        assert!((n.delta0 / DEG - 1.0).abs() < 0.2, "{name}: δ0 = {}° (spec about +1°)", n.delta0 / DEG);
+        assert!((n.delta0 / DEG_TO_RAD - 1.0).abs() < 0.2, "{name}: δ0 = {}° (spec about +1°)", n.delta0 / DEG_TO_RAD);
     }
     let c = report.cubic().nomoto;
     assert!(rel(c.k, 0.1094) < 0.05 && rel(c.t, 64.4) < 0.15, "cubic: K = {}, T = {}", c.k, c.t);
@@ -282,21 +282,21 @@ fn the_mariner_course_change_settles_within_1_deg_and_stays_inside_the_rudder_li
     assert_eq!(rows.len(), 4001);
     let target = 30.0;
     // Settling: the last time |ψ − 30°| > 1°, after which it stays inside.
-    let settled = rows.iter().rposition(|r| (r[1] / DEG - target).abs() > 1.0).map_or(0.0, |i| rows[i + 1][0]);
-    let max_cmd = rows.iter().map(|r| r[4].abs() / DEG).fold(0.0, f64::max);
-    let max_rudder = rows.iter().map(|r| r[3].abs() / DEG).fold(0.0, f64::max);
+    let settled = rows.iter().rposition(|r| (r[1] / DEG_TO_RAD - target).abs() > 1.0).map_or(0.0, |i| rows[i + 1][0]);
+    let max_cmd = rows.iter().map(|r| r[4].abs() / DEG_TO_RAD).fold(0.0, f64::max);
+    let max_rudder = rows.iter().map(|r| r[3].abs() / DEG_TO_RAD).fold(0.0, f64::max);
     let last = rows.last().unwrap();
     println!(
         "settled within 1° at {settled} s; final heading {:.4}°; max |δ_c| {max_cmd:.2}°, max |δ| {max_rudder:.2}°",
-        last[1] / DEG
+        last[1] / DEG_TO_RAD
     );
     assert!(settled > 0.0 && settled < 150.0, "settling time {settled} s");
-    assert!((last[1] / DEG - target).abs() < 0.05, "final heading {}°", last[1] / DEG);
+    assert!((last[1] / DEG_TO_RAD - target).abs() < 0.05, "final heading {}°", last[1] / DEG_TO_RAD);
     // The command clamp (35°) lies inside the steering gear's 40° stop.
     assert!(max_cmd <= 35.0 + 1e-9, "max |δ_c| = {max_cmd}° beyond the command limit, rudder limit 40°");
     assert!(max_rudder < 40.0);
     // It turned to starboard and the rudder did work (the test is not vacuous).
-    assert!(max_cmd > 5.0 && rows.iter().all(|r| r[1] / DEG > -0.5));
+    assert!(max_cmd > 5.0 && rows.iter().all(|r| r[1] / DEG_TO_RAD > -0.5));
 }
 
 #[test]

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 /// A closed-loop experiment: the three models' parameters, start state and timing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Scenario {
+pub struct ClosedLoopScenario {
     /// Ship parameters.
     pub ship: NomotoParams,
     /// ψ(0) (rad).
@@ -35,7 +35,7 @@ pub struct Scenario {
     pub step: f64,
 }
 
-impl Scenario {
+impl ClosedLoopScenario {
     /// The paper scenario (SPEC §4): ψ(0) = 10°, 0–150 s, step 0.01 s,
     /// every model at its defaults.
     pub fn paper() -> Self {
@@ -68,8 +68,8 @@ impl Scenario {
     }
 }
 
-impl Default for Scenario {
-    /// Same as [`Scenario::paper`].
+impl Default for ClosedLoopScenario {
+    /// Same as [`ClosedLoopScenario::paper`].
     fn default() -> Self {
         Self::paper()
     }
@@ -252,7 +252,7 @@ impl Plant for MarinerShip {
 /// Runs the scenario, calling `on_sample` at every sample k = 0..=N, and
 /// returns the metrics. Fails (naming the model and time) if a parameter is
 /// invalid or a model refuses a step, e.g. because its state diverged.
-pub fn simulate(s: &Scenario, on_sample: impl FnMut(&Sample)) -> Result<Metrics, String> {
+pub fn simulate(s: &ClosedLoopScenario, on_sample: impl FnMut(&Sample)) -> Result<Metrics, String> {
     s.ship.validate().map_err(|e| format!("ship: {e}"))?;
     let mut ship = NomotoShip::new(s.ship.clone(), s.heading_start, s.yaw_rate_start, s.rudder_angle_start);
     ship.validate_state().map_err(|e| format!("ship: {e}"))?;
@@ -264,7 +264,7 @@ pub fn simulate(s: &Scenario, on_sample: impl FnMut(&Sample)) -> Result<Metrics,
 /// (`s.ship` and the start state are then unused).
 pub fn simulate_plant(
     ship: &mut impl Plant,
-    s: &Scenario,
+    s: &ClosedLoopScenario,
     mut on_sample: impl FnMut(&Sample),
 ) -> Result<Metrics, String> {
     s.controller.validate().map_err(|e| format!("controller: {e}"))?;
@@ -320,7 +320,7 @@ pub fn simulate_plant(
 }
 
 /// [`simulate`] that also returns every sample.
-pub fn simulate_collect(s: &Scenario) -> Result<(Vec<Sample>, Metrics), String> {
+pub fn simulate_collect(s: &ClosedLoopScenario) -> Result<(Vec<Sample>, Metrics), String> {
     let mut samples = Vec::with_capacity(s.steps()?.saturating_add(1).min(1 << 24) as usize);
     let metrics = simulate(s, |x| samples.push(x.clone()))?;
     Ok((samples, metrics))
@@ -357,15 +357,18 @@ mod tests {
 
     #[test]
     fn samples_cover_zero_to_t_end_on_the_k_h_grid() {
-        let s = Scenario { t_end: 1.0, step: 0.1, ..Scenario::paper() };
+        let s = ClosedLoopScenario { t_end: 1.0, step: 0.1, ..ClosedLoopScenario::paper() };
         let (samples, _) = simulate_collect(&s).unwrap();
         assert_eq!(samples.len(), 11);
         for (k, x) in samples.iter().enumerate() {
             assert_eq!(x.time, k as f64 * 0.1);
         }
         assert_eq!(samples[0].heading, 10.0_f64.to_radians());
-        assert!(simulate(&Scenario { step: 0.0, ..Scenario::paper() }, |_| {}).is_err());
-        let bad = Scenario { controller: ControllerParams { sigma: -1.0, ..Default::default() }, ..Scenario::paper() };
+        assert!(simulate(&ClosedLoopScenario { step: 0.0, ..ClosedLoopScenario::paper() }, |_| {}).is_err());
+        let bad = ClosedLoopScenario {
+            controller: ControllerParams { sigma: -1.0, ..Default::default() },
+            ..ClosedLoopScenario::paper()
+        };
         assert!(simulate(&bad, |_| {}).unwrap_err().contains("sigma"));
     }
 }

@@ -22,9 +22,10 @@ pub mod controller;
 pub mod mariner;
 pub mod nomoto;
 pub mod reference;
+pub mod units;
 
 pub use closed_loop::{
-    Metrics, MetricsAccumulator, Plant, Sample, Scenario, simulate, simulate_collect, simulate_plant,
+    ClosedLoopScenario, Metrics, MetricsAccumulator, Plant, Sample, simulate, simulate_collect, simulate_plant,
 };
 pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
 pub use mariner::{MarinerParams, MarinerShip};

@@ -35,6 +35,7 @@
 //! δ̇_h = clamp((−clamp(δ_c, ±δ_max) − δ_h) / 1 s, ±δ̇_max)       δ_max = 40°, δ̇_max = 5 °/s
 //! ```
 
+use crate::units::DEG_TO_RAD;
 use nalgebra::{Matrix2, RowSVector, SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -71,8 +72,6 @@ pub const NOMINAL_SPEED: f64 = 7.7175;
 /// Time constant of the rudder servo (s): the source's "δ_c − δ" with no
 /// time constant is a first-order lag with τ = 1 s.
 pub const SERVO_TIME_CONSTANT: f64 = 1.0;
-
-const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The hydrodynamic coefficients of `mariner.md` §1 and §3 in the prime system
 /// (the tables' values × 10⁻⁵; x_G' is already non-dimensional).
@@ -170,7 +169,12 @@ impl Default for MarinerParams {
     /// The source's values: U0 = 7.7175 m/s, 40°, 5 °/s; RK4 at 0.05 s as in
     /// the reference results of `mariner.md` §5–§6.
     fn default() -> Self {
-        Self { u0: NOMINAL_SPEED, rudder_limit: 40.0 * DEG, rudder_rate_limit: 5.0 * DEG, internal_step: 0.05 }
+        Self {
+            u0: NOMINAL_SPEED,
+            rudder_limit: 40.0 * DEG_TO_RAD,
+            rudder_rate_limit: 5.0 * DEG_TO_RAD,
+            internal_step: 0.05,
+        }
     }
 }
 
@@ -368,7 +372,7 @@ impl MarinerShip {
 mod tests {
     use super::*;
 
-    const D: f64 = DEG;
+    const D: f64 = DEG_TO_RAD;
 
     fn ship(state: [f64; 7]) -> MarinerShip {
         MarinerShip::new(MarinerParams::default(), state)

@@ -1,11 +1,11 @@
 //! The paper scenario (SPEC §4) for each law against the reference table.
 
-use models::closed_loop::{Metrics, Scenario, simulate};
+use models::closed_loop::{ClosedLoopScenario, Metrics, simulate};
 use models::controller::Law;
 use models::reference::ReferenceMode;
 
 fn run(law: Law) -> Metrics {
-    let mut s = Scenario::paper();
+    let mut s = ClosedLoopScenario::paper();
     s.controller.law = law;
     simulate(&s, |_| {}).unwrap()
 }
@@ -48,7 +48,7 @@ fn svm_idc_reproduces_table() {
 /// Relative change of the yaw-rate RMSE when the SVM terms are switched off.
 fn ablation(law: Law) -> f64 {
     let on = run(law);
-    let mut s = Scenario::paper();
+    let mut s = ClosedLoopScenario::paper();
     s.controller.law = law;
     s.controller.svm_enabled = false;
     let off = simulate(&s, |_| {}).unwrap();
@@ -85,7 +85,7 @@ fn support_vectors_sit_on_top_of_the_input() {
     // SPEC §4 finding: at 0.01 s every kernel value is >= 0.9999997, so the
     // tuning is a leaky integrator of ζ and ξ. Checked through α'_1 ≈ α'_2.
     let mut worst: f64 = 0.0;
-    simulate(&Scenario::paper(), |x| {
+    simulate(&ClosedLoopScenario::paper(), |x| {
         worst = worst.max((x.alpha1 - x.alpha2).abs());
     })
     .unwrap();
@@ -95,7 +95,7 @@ fn support_vectors_sit_on_top_of_the_input() {
 
 #[test]
 fn literal_pd_sign_diverges() {
-    let mut s = Scenario::paper();
+    let mut s = ClosedLoopScenario::paper();
     s.controller.law = Law::Pd;
     s.controller.literal_pd_sign = true;
     let mut max_e: f64 = 0.0;
@@ -117,7 +117,7 @@ fn literal_pd_sign_diverges() {
 #[test]
 fn literal_zeta_variant_is_stable_but_different() {
     for law in [Law::SvmL2, Law::SvmIdc] {
-        let mut s = Scenario::paper();
+        let mut s = ClosedLoopScenario::paper();
         s.controller.law = law;
         s.controller.literal_zeta_in_command = true;
         let m = simulate(&s, |_| {}).unwrap();
@@ -135,7 +135,7 @@ fn literal_zeta_variant_is_stable_but_different() {
 
 #[test]
 fn course_change_through_the_reference_filter() {
-    let mut s = Scenario::paper();
+    let mut s = ClosedLoopScenario::paper();
     s.reference.mode = ReferenceMode::Setpoint;
     s.heading_start = 0.0;
     s.heading_setpoint = 30.0_f64.to_radians();
@@ -150,7 +150,7 @@ fn course_change_through_the_reference_filter() {
 
 #[test]
 fn limited_steering_gear_still_keeps_course() {
-    let mut s = Scenario::paper();
+    let mut s = ClosedLoopScenario::paper();
     s.ship.rudder_limit_enabled = true;
     s.ship.rudder_rate_limit_enabled = true;
     s.ship.rudder_rate_limit = 7.0_f64.to_radians();
