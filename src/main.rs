@@ -16,6 +16,8 @@ use helmsman::tune::{Fitness, Param, TuneSettings, tune};
 use models::Metrics;
 use models::units::RAD_TO_DEG;
 
+mod cli;
+
 #[derive(Parser)]
 #[command(name = "helmsman", version, about = "Ship course-keeping co-simulation of FMI 2.0 FMUs, with PSO tuning")]
 struct Cli {
@@ -35,11 +37,11 @@ enum Command {
     /// Run the paper scenario for all three laws; write the paper's figures and a table.
     Compare(CompareArgs),
     /// Identify Nomoto K, T (and α) of a ship FMU from zig-zag manoeuvres.
-    Identify(helmsman::identify::IdentifyArgs),
+    Identify(cli::identify::IdentifyArgs),
     /// Measure the closed loop in-process and through the FMUs, per-call costs and PSO 20×20.
     Bench(BenchArgs),
     /// Run the studies beyond the paper (law 4, SVM dictionary, Monte Carlo, PSO landscape); write EXPERIMENTS.md.
-    Experiment(helmsman::experiment::ExperimentArgs),
+    Experiment(cli::experiment::ExperimentArgs),
 }
 
 #[derive(Args)]
@@ -151,7 +153,7 @@ struct TuneArgs {
     #[arg(long = "param", value_name = "INSTANCE.VARIABLE=LO:HI")]
     params: Vec<String>,
     /// What to minimise.
-    #[arg(long, value_enum, default_value_t = Fitness::YawRateRmse)]
+    #[arg(long, default_value_t = Fitness::YawRateRmse, value_parser = fitness_parser())]
     fitness: Fitness,
     /// Weight of the rudder total variation per second in the rudder-weighted fitness.
     #[arg(long, default_value_t = 0.01)]
@@ -177,6 +179,12 @@ struct CompareArgs {
     plot: PathBuf,
 }
 
+/// `--fitness` takes the library's names, so the help lists them and the JSON spells them the same.
+fn fitness_parser() -> impl clap::builder::TypedValueParser<Value = Fitness> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(Fitness::NAMES).map(|s| s.parse::<Fitness>().unwrap_or_default())
+}
+
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
@@ -185,8 +193,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate(a, &fmu_dir),
         Command::Tune(a) => run_tune(a, &fmu_dir),
         Command::Compare(a) => compare(a, &fmu_dir),
-        Command::Identify(a) => helmsman::identify::run(a, &fmu_dir),
-        Command::Experiment(a) => helmsman::experiment::run(a),
+        Command::Identify(a) => cli::identify::run(a, &fmu_dir),
+        Command::Experiment(a) => cli::experiment::run(a),
         Command::Bench(a) => bench(a, &fmu_dir),
     };
     match result {
@@ -379,7 +387,7 @@ fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
         wall * 1e3 / (report.evaluations + 1) as f64,
         opts.threads.unwrap_or_else(rayon::current_num_threads)
     );
-    println!("best {:?} = {:.7} (start {:.7})", report.fitness, report.best_fitness, report.initial_fitness);
+    println!("best {} = {:.7} (start {:.7})", report.fitness, report.best_fitness, report.initial_fitness);
     for (k, v) in &report.best_parameters {
         println!("  {k} = {v}");
     }

@@ -106,6 +106,48 @@ struct Level {
     writes: Vec<WriteBatch>,
 }
 
+/// Where the signals the metrics need sit in a recorded row, found once by
+/// column name (the `[signals]` roles of the scenario).
+#[derive(Clone, Copy, Debug)]
+struct SignalColumns {
+    heading: usize,
+    yaw_rate: usize,
+    rudder_angle: usize,
+    rudder_command: usize,
+    heading_desired: usize,
+    yaw_rate_desired: usize,
+}
+
+impl SignalColumns {
+    fn find(columns: &[String]) -> Result<SignalColumns> {
+        let at = |name: &str| {
+            columns.iter().position(|c| c == name).ok_or_else(|| anyhow!("no recorded column '{name}' for the metrics"))
+        };
+        Ok(SignalColumns {
+            heading: at("heading")?,
+            yaw_rate: at("yaw_rate")?,
+            rudder_angle: at("rudder_angle")?,
+            rudder_command: at("rudder_command")?,
+            heading_desired: at("heading_desired")?,
+            yaw_rate_desired: at("yaw_rate_desired")?,
+        })
+    }
+
+    /// The metrics' view of a recorded row at `time`.
+    fn sample(&self, time: f64, row: &[f64]) -> Sample {
+        Sample {
+            time,
+            heading: row[self.heading],
+            yaw_rate: row[self.yaw_rate],
+            rudder_angle: row[self.rudder_angle],
+            rudder_command: row[self.rudder_command],
+            heading_desired: row[self.heading_desired],
+            yaw_rate_desired: row[self.yaw_rate_desired],
+            ..Sample::default()
+        }
+    }
+}
+
 /// A co-simulation of connected FMU instances.
 pub struct System {
     scenario: Scenario,
@@ -120,6 +162,7 @@ pub struct System {
     sources: Vec<(usize, u32)>,
     values: Vec<f64>,
     columns: Vec<String>,
+    signals: SignalColumns,
     parameters: Vec<(Target, Value, String)>,
     runs: usize,
 }
@@ -169,6 +212,13 @@ impl System {
                 .with_context(|| format!("cannot instantiate '{}' ({})", entry.name, entry.fmu))?;
             members.push(Member { name: entry.name.clone(), instance });
         }
+        let columns: Vec<String> = scenario
+            .signals
+            .columns()
+            .iter()
+            .map(|(c, _)| c.to_string())
+            .chain(extra_columns.iter().cloned())
+            .collect();
         let mut sys = System {
             scenario: scenario.clone(),
             members,
@@ -177,7 +227,8 @@ impl System {
             row_slots: Vec::new(),
             sources: Vec::new(),
             values: Vec::new(),
-            columns: Vec::new(),
+            signals: SignalColumns::find(&columns)?,
+            columns,
             parameters: Vec::new(),
             runs: 0,
         };
@@ -216,13 +267,6 @@ impl System {
         sys.record = batches(&items)
             .into_iter()
             .map(|(member, vrs, slots)| ReadBatch { member, buf: vec![0.0; vrs.len()], vrs, slots })
-            .collect();
-        sys.columns = scenario
-            .signals
-            .columns()
-            .iter()
-            .map(|(c, _)| c.to_string())
-            .chain(extra_columns.iter().cloned())
             .collect();
         Ok(sys)
     }
@@ -437,16 +481,7 @@ impl System {
             for (r, slot) in row.iter_mut().zip(&self.row_slots) {
                 *r = self.values[*slot];
             }
-            metrics.push(&Sample {
-                time: t,
-                heading: row[0],
-                yaw_rate: row[1],
-                rudder_angle: row[2],
-                rudder_command: row[3],
-                heading_desired: row[4],
-                yaw_rate_desired: row[5],
-                ..Sample::default()
-            });
+            metrics.push(&self.signals.sample(t, &row));
             on_sample(t, &row);
             if k == n {
                 break;

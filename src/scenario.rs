@@ -75,26 +75,11 @@ impl Default for Simulation {
 }
 
 impl Simulation {
-    /// Number of steps from start to stop; refuses bad timing with a reason.
+    /// Number of steps from start to stop ([`models::step_count`], the rule
+    /// of the in-process loop too); refuses bad timing with a reason.
     pub fn steps(&self) -> Result<usize> {
-        let Simulation { start, stop, step, .. } = *self;
-        if !(start.is_finite() && stop.is_finite() && step.is_finite()) {
-            bail!("simulation start, stop and step must be finite (got {start}, {stop}, {step})");
-        }
-        if step <= 0.0 {
-            bail!("simulation step must be > 0 (got {step})");
-        }
-        if stop <= start {
-            bail!("simulation stop ({stop}) must be after start ({start})");
-        }
-        let n = (stop - start) / step;
-        if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
-            bail!("stop − start = {} s is not a whole number of steps of {step} s", stop - start);
-        }
-        if n.round() > 1e9 {
-            bail!("{} steps are too many for one run", n.round());
-        }
-        Ok(n.round() as usize)
+        let n = models::step_count(self.start, self.stop, self.step).map_err(anyhow::Error::msg)?;
+        Ok(n as usize)
     }
 }
 

@@ -16,10 +16,13 @@ use crate::pso::{self, Bound, IterationRecord, PsoOptions};
 use crate::scenario::{Scenario, Value};
 
 /// What a tuning run minimises: one metric of one co-simulation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, clap::ValueEnum)]
-#[serde(rename_all = "snake_case")]
+///
+/// One spelling everywhere (command line, console, JSON): [`Fitness::name`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Fitness {
     /// Yaw-rate RMSE, eq. (49) — the paper's fitness.
+    #[default]
     YawRateRmse,
     /// Heading RMSE.
     HeadingRmse,
@@ -31,6 +34,17 @@ pub enum Fitness {
 }
 
 impl Fitness {
+    /// Every fitness, in the order of [`Fitness::NAMES`].
+    pub const ALL: [Fitness; 4] = [Fitness::YawRateRmse, Fitness::HeadingRmse, Fitness::Iae, Fitness::RudderWeighted];
+
+    /// Their names, as typed after `--fitness` and written to the JSON.
+    pub const NAMES: [&'static str; 4] = ["yaw-rate-rmse", "heading-rmse", "iae", "rudder-weighted"];
+
+    /// The name of this fitness (`yaw-rate-rmse`, …).
+    pub fn name(self) -> &'static str {
+        Self::NAMES[Self::ALL.iter().position(|f| *f == self).unwrap_or(0)]
+    }
+
     /// The value of this fitness for one run of `duration` seconds.
     pub fn of(self, m: &Metrics, duration: f64, rudder_weight: f64) -> f64 {
         match self {
@@ -39,6 +53,23 @@ impl Fitness {
             Fitness::Iae => m.heading_iae,
             Fitness::RudderWeighted => m.yaw_rate_rmse + rudder_weight * m.rudder_command_total_variation / duration,
         }
+    }
+}
+
+impl std::fmt::Display for Fitness {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Fitness {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Fitness, String> {
+        Self::NAMES
+            .iter()
+            .position(|n| *n == s)
+            .map(|i| Self::ALL[i])
+            .ok_or_else(|| format!("unknown fitness '{s}' (one of {})", Self::NAMES.join(", ")))
     }
 }
 

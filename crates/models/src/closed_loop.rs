@@ -29,7 +29,7 @@ pub struct ClosedLoopScenario {
     pub reference: ReferenceParams,
     /// Constant `heading_setpoint` input of the reference (rad) (setpoint mode).
     pub heading_setpoint: f64,
-    /// End time (s); samples run from 0 to round(t_end/step)·step inclusive.
+    /// End time (s), a whole number of steps after 0; samples run from 0 to t_end inclusive.
     pub t_end: f64,
     /// Communication and controller sample step h (s).
     pub step: f64,
@@ -52,19 +52,10 @@ impl ClosedLoopScenario {
         }
     }
 
-    /// Number N of steps; samples are k = 0..=N.
+    /// Number N of steps from 0 to `t_end`; samples are k = 0..=N
+    /// ([`crate::step_count`], the rule the FMI master uses too).
     pub fn steps(&self) -> Result<u64, String> {
-        if !self.step.is_finite() || self.step <= 0.0 {
-            return Err(format!("scenario step = {} must be finite and > 0", self.step));
-        }
-        if !self.t_end.is_finite() || self.t_end < 0.0 {
-            return Err(format!("scenario t_end = {} must be finite and >= 0", self.t_end));
-        }
-        let n = (self.t_end / self.step).round();
-        if n > 1e10 {
-            return Err(format!("scenario needs {n} steps, more than 1e10"));
-        }
-        Ok(n as u64)
+        crate::step_count(0.0, self.t_end, self.step)
     }
 }
 

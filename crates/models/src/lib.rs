@@ -32,6 +32,32 @@ pub use mariner::{MarinerParams, MarinerShip};
 pub use nomoto::{NomotoParams, NomotoShip};
 pub use reference::{FilterLimits, HeadingReference, ReferenceMode, ReferenceParams};
 
+/// Number N of communication steps of `step` from `start` to `stop`, with
+/// samples at start + k·step, k = 0..=N: the one rule of the in-process
+/// closed loop and of the FMI co-simulation master. Refuses non-finite
+/// timing, step ≤ 0, stop ≤ start, a span that is not a whole number of
+/// steps (to 1e-6 relative: 150/0.01 is 15000.000000000002) and more than
+/// 10⁹ steps.
+pub fn step_count(start: f64, stop: f64, step: f64) -> Result<u64, String> {
+    if !(start.is_finite() && stop.is_finite() && step.is_finite()) {
+        return Err(format!("simulation start, stop and step must be finite (got {start}, {stop}, {step})"));
+    }
+    if step <= 0.0 {
+        return Err(format!("simulation step must be > 0 (got {step})"));
+    }
+    if stop <= start {
+        return Err(format!("simulation stop ({stop}) must be after start ({start})"));
+    }
+    let n = (stop - start) / step;
+    if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
+        return Err(format!("stop − start = {} s is not a whole number of steps of {step} s", stop - start));
+    }
+    if n.round() > 1e9 {
+        return Err(format!("{} steps are too many for one run", n.round()));
+    }
+    Ok(n.round() as u64)
+}
+
 /// Number of equal sub-steps of at most `max_step` that cover `h` exactly.
 ///
 /// A relative tolerance keeps `0.01 / 0.01` (or `0.03 / 0.01`, which is

@@ -6,11 +6,16 @@
 //! 2,600 Monte Carlo runs take seconds. Every number in the report is
 //! computed here; `tests/experiments.rs` recomputes a subset and compares it
 //! with the stored `EXPERIMENTS.json`.
+//!
+//! Layout: this module is the numerics ([`compute`] from plain
+//! [`ExperimentOptions`]); `report` writes the Markdown, the JSON and the
+//! figures. The command line lives in the binary.
 
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+mod report;
 
-use anyhow::{Context, Result};
+pub use report::{report, write};
+
+use anyhow::Result;
 use models::units::DEG_TO_RAD;
 use models::{
     ClosedLoopScenario, ControllerParams, Law, MarinerParams, MarinerShip, Metrics, NomotoShip, ReferenceMode, Sample,
@@ -21,7 +26,6 @@ use rand_core::{RngCore, SeedableRng};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::plot::{self, Panel, Series};
 use crate::pso::{self, Bound, PsoOptions};
 
 /// Steering gear of the studies: ±35°, 2.3 °/s (the issue's "real steering gear").
@@ -34,18 +38,28 @@ const MARINER_K: f64 = 0.10942;
 const MARINER_T: f64 = 64.45;
 const MARINER_ALPHA: f64 = 15693.0;
 
-/// Arguments of `helmsman experiment`.
-#[derive(clap::Args, Debug)]
-pub struct ExperimentArgs {
-    /// Folder for EXPERIMENTS.md, EXPERIMENTS.json and docs/figures/experiments/ (created if missing).
-    #[arg(long, default_value = ".")]
-    pub out: PathBuf,
+/// The studies' options.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ExperimentOptions {
     /// Monte Carlo cases.
-    #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
-    pub cases: u32,
+    pub cases: usize,
     /// Seed of the Monte Carlo draws and the PSO runs.
-    #[arg(long, default_value_t = 1)]
     pub seed: u64,
+}
+
+impl Default for ExperimentOptions {
+    /// 200 cases, seed 1: the stored EXPERIMENTS.json.
+    fn default() -> Self {
+        ExperimentOptions { cases: 200, seed: 1 }
+    }
+}
+
+/// Every study's results, and the course-change trajectories the figures show.
+pub struct Studies {
+    /// What EXPERIMENTS.json holds.
+    pub results: Results,
+    /// Each course change with its samples.
+    pub course_runs: Vec<(CourseChange, Vec<Sample>)>,
 }
 
 /// The two ships of the course-change study.
@@ -459,16 +473,11 @@ fn pso_rerun(
     })
 }
 
-/// Where the figures go, relative to the report.
-const FIGURES: &str = "docs/figures/experiments";
-
-/// Course changes run by [`run`]: both ships, both references, laws 1–4, 10–90°.
+/// Course changes run by [`compute`]: both ships, both references, laws 1–4, 10–90°.
 pub const ANGLES: [f64; 4] = [10.0, 30.0, 60.0, 90.0];
 
-/// Runs every study and writes the report into `a.out`.
-pub fn run(a: ExperimentArgs) -> Result<()> {
-    let figures = a.out.join(FIGURES);
-    std::fs::create_dir_all(&figures).with_context(|| format!("cannot create {}", figures.display()))?;
+/// Runs every study (in parallel); `progress` is told what runs next.
+pub fn compute(opts: &ExperimentOptions, mut progress: impl FnMut(&str)) -> Result<Studies> {
     let mut jobs = Vec::new();
     for ship in [Ship::Nomoto, Ship::Mariner] {
         for reference in [Reference::Filtered, Reference::Step] {
@@ -479,31 +488,24 @@ pub fn run(a: ExperimentArgs) -> Result<()> {
             }
         }
     }
-    eprintln!("course changes: {} runs", jobs.len());
-    let runs: Vec<(CourseChange, Vec<Sample>)> =
+    progress(&format!("course changes: {} runs", jobs.len()));
+    let course_runs: Vec<(CourseChange, Vec<Sample>)> =
         jobs.par_iter().map(|&(s, r, l, a)| course_change(s, r, l, a)).collect();
-    for ship in [Ship::Nomoto, Ship::Mariner] {
-        for reference in [Reference::Filtered, Reference::Step] {
-            course_figure(&figures, ship, reference, &runs)?;
-        }
-    }
-    let course_changes: Vec<CourseChange> = runs.into_iter().map(|(c, _)| c).collect();
+    let course_changes: Vec<CourseChange> = course_runs.iter().map(|(c, _)| c.clone()).collect();
 
-    let cases = mismatches(a.seed, a.cases as usize);
-    eprintln!("Monte Carlo: {} cases x {} variants", cases.len(), MC_VARIANTS.len());
+    let cases = mismatches(opts.seed, opts.cases);
+    progress(&format!("Monte Carlo: {} cases x {} variants", cases.len(), MC_VARIANTS.len()));
     let monte_carlo: Vec<McRow> = MC_VARIANTS
         .iter()
         .map(|&(law, svm)| mc_row(law, svm, cases.par_iter().map(|m| mc_run(law, svm, m)).collect()))
         .collect();
-    mc_figure(&figures, &monte_carlo)?;
 
-    eprintln!("landscapes and PSO");
+    progress("landscapes and PSO");
     let d = ControllerParams::default();
     let landscapes = vec![
         landscape("paper: law 1, paper SVM, paper scenario", paper_design, d.eps2),
         landscape("law 4, dictionary, hard mismatch case", law4_design, d.eps2),
     ];
-    landscape_figure(&figures, &landscapes)?;
     let paper_bounds = [Bound::new("sigma", 0.01, 2.0), Bound::new("eps1", 0.1, 1.0), Bound::new("eps2", 0.1, 1.0)];
     let wide_bounds = [Bound::new("sigma", 0.01, 2.0), Bound::new("eps1", 0.1, 30.0), Bound::new("eps2", 0.01, 1.0)];
     let pso = vec![
@@ -512,249 +514,16 @@ pub fn run(a: ExperimentArgs) -> Result<()> {
             paper_design,
             [d.sigma, d.eps1, d.eps2],
             &paper_bounds,
-            a.seed,
+            opts.seed,
         )?,
-        pso_rerun("law 4, dictionary, hard mismatch case", law4_design, [d.sigma, 3.0, d.eps2], &wide_bounds, a.seed)?,
+        pso_rerun(
+            "law 4, dictionary, hard mismatch case",
+            law4_design,
+            [d.sigma, 3.0, d.eps2],
+            &wide_bounds,
+            opts.seed,
+        )?,
     ];
-
-    let results = Results { seed: a.seed, course_changes, mismatches: cases, monte_carlo, landscapes, pso };
-    let json = a.out.join("EXPERIMENTS.json");
-    std::fs::write(&json, serde_json::to_string_pretty(&results)? + "\n")
-        .with_context(|| format!("cannot write {}", json.display()))?;
-    let md = a.out.join("EXPERIMENTS.md");
-    std::fs::write(&md, report(&results)).with_context(|| format!("cannot write {}", md.display()))?;
-    println!("wrote {}, {} and {}", md.display(), json.display(), figures.display());
-    Ok(())
-}
-
-fn ship_name(s: Ship) -> &'static str {
-    match s {
-        Ship::Nomoto => "NomotoShip (c_r = −2)",
-        Ship::Mariner => "MarinerShip",
-    }
-}
-
-fn reference_name(r: Reference) -> &'static str {
-    match r {
-        Reference::Filtered => "ship-limited reference (HeadingReference mode 3)",
-        Reference::Step => "raw step of ψ_d",
-    }
-}
-
-fn file_stem(ship: Ship, reference: Reference) -> String {
-    format!("{}-{}", serde_plain(ship), serde_plain(reference))
-}
-
-fn serde_plain<T: Serialize>(v: T) -> String {
-    serde_json::to_string(&v).unwrap_or_default().trim_matches('"').to_string()
-}
-
-fn course_figure(dir: &Path, ship: Ship, reference: Reference, runs: &[(CourseChange, Vec<Sample>)]) -> Result<()> {
-    let pick = |law: i32| {
-        runs.iter()
-            .find(|(c, _)| c.ship == ship && c.reference == reference && c.law == law && c.angle_deg == 90.0)
-            .map(|(_, s)| s)
-    };
-    let thin = |s: &[Sample], f: fn(&Sample) -> f64| {
-        let step = (s.len() / 2000).max(1);
-        let v: Vec<&Sample> = s.iter().step_by(step).collect();
-        (v.iter().map(|x| x.time).collect::<Vec<_>>(), v.iter().map(|x| f(x)).collect::<Vec<_>>())
-    };
-    let mut heading = Vec::new();
-    let mut rudder = Vec::new();
-    for law in 1..=4 {
-        if let Some(s) = pick(law) {
-            let (t, y) = thin(s, |x| x.heading / DEG_TO_RAD);
-            heading.push(Series::new(format!("law {law}"), t, y));
-            let (t, y) = thin(s, |x| x.rudder_angle / DEG_TO_RAD);
-            rudder.push(Series::new(format!("law {law}"), t, y));
-        }
-    }
-    let path = dir.join(format!("course-change-{}.svg", file_stem(ship, reference)));
-    let title = format!("90° course change, {}, {}, gear ±35°, 2.3 °/s", ship_name(ship), reference_name(reference));
-    plot::write_svg(
-        &path,
-        &title,
-        &[Panel::new("heading", "t [s]", "ψ [deg]", heading), Panel::new("rudder", "t [s]", "δ [deg]", rudder)],
-        900,
-        300,
-    )
-    .map_err(anyhow::Error::msg)
-}
-
-fn mc_figure(dir: &Path, rows: &[McRow]) -> Result<()> {
-    let mut panels = Vec::new();
-    for law in [1, 3, 4] {
-        let series = rows
-            .iter()
-            .filter(|r| r.law == law)
-            .map(|r| {
-                let mut v = r.values_deg.clone();
-                v.sort_by(f64::total_cmp);
-                let n = v.len() as f64;
-                let q: Vec<f64> = (0..v.len()).map(|i| (i as f64 + 0.5) / n).collect();
-                Series::new(r.svm.label(), v.iter().map(|x| x.min(10.0)).collect(), q)
-            })
-            .collect();
-        panels.push(Panel::new(
-            format!("law {law}"),
-            "heading RMSE [deg] (clipped at 10)",
-            "fraction of cases",
-            series,
-        ));
-    }
-    plot::write_svg(&dir.join("monte-carlo.svg"), "Heading RMSE under model mismatch (CDF)", &panels, 900, 300)
-        .map_err(anyhow::Error::msg)
-}
-
-fn landscape_figure(dir: &Path, ls: &[Landscape]) -> Result<()> {
-    let panels: Vec<Panel> = ls
-        .iter()
-        .map(|l| {
-            let series = l
-                .sigma
-                .iter()
-                .zip(&l.fitness)
-                .map(|(s, row)| {
-                    Series::new(format!("σ = {s:.3}"), l.eps1.iter().map(|e| e.log10()).collect(), row.clone())
-                })
-                .collect();
-            Panel::new(l.design.clone(), "log10 ε1", "yaw-rate RMSE [rad/s]", series)
-        })
-        .collect();
-    plot::write_svg(&dir.join("landscape.svg"), "PSO fitness over σ and ε1 (ε2 = 0.1)", &panels, 900, 320)
-        .map_err(anyhow::Error::msg)
-}
-
-fn opt(v: Option<f64>) -> String {
-    v.map_or("—".into(), |x| format!("{x:.0}"))
-}
-
-/// The Markdown report.
-pub fn report(r: &Results) -> String {
-    let mut o = String::new();
-    let _ = writeln!(o, "# Experiments beyond the paper\n");
-    let _ = writeln!(
-        o,
-        "Written by `cargo run --release -- experiment --seed {}` (in-process, the models the FMUs wrap). Do not edit: re-run it. \
-         Law 4 and the SVM dictionary are derived in [docs/law4.md](docs/law4.md).\n",
-        r.seed
-    );
-    let _ = writeln!(o, "## Summary\n");
-    let _ = writeln!(
-        o,
-        "| law | course changes completed (of 16: 2 ships × 2 references × 4 angles) | Monte Carlo median heading RMSE, SVM off → best SVM variant |"
-    );
-    let _ = writeln!(o, "|---|---|---|");
-    for law in 1..=4 {
-        let done = r.course_changes.iter().filter(|c| c.law == law && c.completed).count();
-        let total = r.course_changes.iter().filter(|c| c.law == law).count();
-        let rows: Vec<&McRow> = r.monte_carlo.iter().filter(|x| x.law == law).collect();
-        let off = rows.iter().find(|x| x.svm == Svm::Off).map(|x| x.median_deg);
-        let best = rows.iter().filter(|x| x.svm != Svm::Off).min_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
-        let mc = match (off, best) {
-            (Some(off), Some(b)) => format!(
-                "{off:.4}° → {:.4}° ({}; {:+.0} %)",
-                b.median_deg,
-                b.svm.label(),
-                100.0 * (b.median_deg / off - 1.0)
-            ),
-            (Some(off), None) => format!("{off:.4}° (no SVM)"),
-            _ => "—".into(),
-        };
-        let _ = writeln!(o, "| {law} | {done} of {total} | {mc} |");
-    }
-    let _ = writeln!(o);
-    let _ = writeln!(o, "## Course changes with a ±35°, 2.3 °/s steering gear\n");
-    let _ = writeln!(
-        o,
-        "Both ships start at rest on course 0 and turn to starboard; no disturbance. Laws 1–3 with the paper's gains \
-         (Mariner: the retuned gains of `examples/mariner-course-change.toml`), law 4 with the settings of docs/law4.md; \
-         every command clamped at 35°. *Completed* = within 1° for the last 100 s, overshoot < 5°, heading \
-         peak-to-peak over the last 100 s < 0.5° (no sustained oscillation). NomotoShip runs 400 s at 0.01 s, \
-         MarinerShip 800 s at 0.1 s.\n"
-    );
-    for ship in [Ship::Nomoto, Ship::Mariner] {
-        for reference in [Reference::Filtered, Reference::Step] {
-            let _ = writeln!(o, "### {}, {}\n", ship_name(ship), reference_name(reference));
-            let _ = writeln!(
-                o,
-                "| law | change | overshoot [deg] | settled (1°) [s] | tail p-p [deg] | max δ [deg] | completed |"
-            );
-            let _ = writeln!(o, "|---|---|---|---|---|---|---|");
-            for c in r.course_changes.iter().filter(|c| c.ship == ship && c.reference == reference) {
-                let _ = writeln!(
-                    o,
-                    "| {} | {}° | {:.2} | {} | {:.3} | {:.1} | {} |",
-                    c.law,
-                    c.angle_deg,
-                    c.overshoot_deg,
-                    opt(c.settle_time_s),
-                    c.tail_peak_to_peak_deg,
-                    c.max_rudder_deg,
-                    if c.completed { "yes" } else { "**no**" }
-                );
-            }
-            let _ = writeln!(o, "\n![90° course change]({FIGURES}/course-change-{}.svg)\n", file_stem(ship, reference));
-        }
-    }
-    let _ = writeln!(o, "## Monte Carlo over model mismatch\n");
-    let _ = writeln!(
-        o,
-        "{} cases (seed {}): the controller's K, T, α are the ship's times factors drawn uniformly from [0.7, 1.3], \
-         the ship's c_r uniformly from [−3, 0]. ClosedLoopScenario: the paper's (harmonic ψ_d, 10° amplitude, 100 s period, \
-         1.5 °/s pulse at 50–51 s, 150 s at 0.01 s) with the ±35°, 2.3 °/s gear, started on the reference (ψ(0) = 0, \
-         r(0) = r_d(0)) so that the heading RMSE measures tracking under mismatch, not the initial transient.\n",
-        r.mismatches.len(),
-        r.seed
-    );
-    let _ = writeln!(o, "| law | SVM | median [deg] | p10 | p90 | worst | failed | median vs off |");
-    let _ = writeln!(o, "|---|---|---|---|---|---|---|---|");
-    for row in &r.monte_carlo {
-        let off = r.monte_carlo.iter().find(|x| x.law == row.law && x.svm == Svm::Off).map(|x| x.median_deg);
-        let change = off.map_or("—".into(), |off| format!("{:+.0} %", 100.0 * (row.median_deg / off - 1.0)));
-        let _ = writeln!(
-            o,
-            "| {} | {} | {:.4} | {:.4} | {:.4} | {:.4} | {} | {} |",
-            row.law,
-            row.svm.label(),
-            row.median_deg,
-            row.p10_deg,
-            row.p90_deg,
-            row.max_deg,
-            row.failed,
-            change
-        );
-    }
-    let _ = writeln!(o, "\n![Monte Carlo]({FIGURES}/monte-carlo.svg)\n");
-    let _ = writeln!(o, "## The PSO landscape\n");
-    let _ = writeln!(
-        o,
-        "Yaw-rate RMSE (the paper's fitness, eq. 49) on a 7 × 9 grid of σ ∈ [0.05, 2] and ε1 ∈ [0.1, 30] (log-spaced), ε2 = 0.1:\n"
-    );
-    let _ = writeln!(o, "| design | min [rad/s] | max [rad/s] | max/min |");
-    let _ = writeln!(o, "|---|---|---|---|");
-    for l in &r.landscapes {
-        let flat = l.fitness.iter().flatten().copied();
-        let (lo, hi) = flat.fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
-        let _ = writeln!(o, "| {} | {:.6} | {:.6} | {:.3} |", l.design, lo, hi, l.spread);
-    }
-    let _ = writeln!(o, "\n![landscape]({FIGURES}/landscape.svg)\n");
-    let _ = writeln!(o, "PSO (20 particles × 20 iterations, particle 0 at the design's settings) over σ, ε1, ε2:\n");
-    let _ = writeln!(o, "| design | start fitness | best fitness | change | best σ, ε1, ε2 |");
-    let _ = writeln!(o, "|---|---|---|---|---|");
-    for p in &r.pso {
-        let _ = writeln!(
-            o,
-            "| {} | {:.7} | {:.7} | {:+.2} % | {:.4}, {:.4}, {:.4} |",
-            p.design,
-            p.start_fitness,
-            p.best_fitness,
-            100.0 * (p.best_fitness / p.start_fitness - 1.0),
-            p.best_position[0],
-            p.best_position[1],
-            p.best_position[2]
-        );
-    }
-    o
+    let results = Results { seed: opts.seed, course_changes, mismatches: cases, monte_carlo, landscapes, pso };
+    Ok(Studies { results, course_runs })
 }

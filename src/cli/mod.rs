@@ -1,0 +1,4 @@
+//! The command lines of the longer subcommands; clap lives only here and in `main.rs`.
+
+pub mod experiment;
+pub mod identify;
