@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use helmsman::master::{FmuCache, System, default_fmu_dir};
+use helmsman::master::{FmuCache, System, check_variable, default_fmu_dir};
 use helmsman::plot::{self, Panel, Series};
 use helmsman::pso::PsoOptions;
 use helmsman::scenario::{Coupling, Scenario, Value};
@@ -206,12 +206,14 @@ fn main() -> ExitCode {
     }
 }
 
-/// The scenario with --law, --set and --coupling applied.
+/// The scenario with --law, --set and --coupling applied; a --set naming a
+/// variable no FMU of the scenario has is blamed on that --set.
 fn load_scenario(
     path: Option<&Path>,
     law: Option<LawArg>,
     set: &[String],
     coupling: Option<CouplingArg>,
+    fmu_dir: &Path,
 ) -> Result<Scenario> {
     let mut s = match path {
         Some(p) => Scenario::from_file(p)?,
@@ -227,6 +229,7 @@ fn load_scenario(
         let (name, value) =
             item.split_once('=').ok_or_else(|| anyhow!("--set '{item}' is not of the form instance.variable=value"))?;
         s.split(name.trim()).with_context(|| format!("--set '{item}'"))?;
+        check_variable(&s, &mut FmuCache::new(fmu_dir), name.trim()).with_context(|| format!("--set '{item}'"))?;
         let v = Value::parse(value).with_context(|| format!("--set '{item}'"))?;
         s.parameters.insert(name.trim().to_string(), v);
     }
@@ -238,6 +241,14 @@ fn load_scenario(
     }
     s.check()?;
     Ok(s)
+}
+
+/// Warns on stderr when a run diverged ([`Metrics::divergence`]); the run
+/// still counts (exit 0): a diverged run is a result, e.g. of a study.
+fn warn_if_diverged(label: &str, m: &Metrics) {
+    if let Some(why) = m.divergence() {
+        eprintln!("warning: {label} diverged: {why}; its metrics describe a lost ship, not course keeping");
+    }
 }
 
 fn print_metrics(label: &str, m: &Metrics) {
@@ -276,7 +287,7 @@ impl Trace {
 
 fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
     let s = &a.scenario;
-    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling)?;
+    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
     let mut cache = FmuCache::new(fmu_dir);
     let mut sys = System::new(&scenario, &mut cache, &a.record)?;
     let columns = sys.columns().to_vec();
@@ -313,7 +324,9 @@ fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
         .instance_of("CourseController")
         .and_then(|c| scenario.parameters.get(&format!("{c}.law")))
         .map_or(1, |v| v.as_f64() as i64);
-    print_metrics(&format!("law {law} ({})", LawArg::label(law)), &metrics);
+    let label = format!("law {law} ({})", LawArg::label(law));
+    print_metrics(&label, &metrics);
+    warn_if_diverged(&label, &metrics);
     if let Some(p) = &a.plot {
         let panels = vec![
             Panel::new(
@@ -343,7 +356,7 @@ fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
 
 fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
     let s = &a.scenario;
-    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling)?;
+    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
     let params = if a.params.is_empty() {
         let ctl = scenario
             .instance_of("CourseController")
@@ -382,11 +395,21 @@ fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     eprintln!(
-        "{} co-simulations in {wall:.2} s ({:.1} ms each on average over {} threads)",
-        report.evaluations + 1,
-        wall * 1e3 / (report.evaluations + 1) as f64,
+        "{} co-simulations ({} PSO evaluations + 1 at the scenario's own values) in {wall:.2} s ({:.1} ms each on average over {} threads)",
+        report.co_simulations,
+        report.evaluations,
+        wall * 1e3 / report.co_simulations.max(1) as f64,
         opts.threads.unwrap_or_else(rayon::current_num_threads)
     );
+    if let Some((at, message)) = &report.refused_example {
+        let at: Vec<String> = at.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        eprintln!(
+            "warning: the FMUs refused {} of {} co-simulations, each scored +inf (wasted); e.g. at {}: {message}",
+            report.refused,
+            report.co_simulations,
+            at.join(", ")
+        );
+    }
     println!("best {} = {:.7} (start {:.7})", report.fitness, report.best_fitness, report.initial_fitness);
     for (k, v) in &report.best_parameters {
         println!("  {k} = {v}");
@@ -429,7 +452,7 @@ fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
 const SPEC: [(f64, f64); 3] = [(0.003189, 18.07), (0.003215, 18.58), (0.003652, 25.93)];
 
 fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
-    let base = load_scenario(a.scenario.as_deref(), None, &a.set, None)?;
+    let base = load_scenario(a.scenario.as_deref(), None, &a.set, None, fmu_dir)?;
     let ctl = base
         .instance_of("CourseController")
         .ok_or_else(|| anyhow!("compare needs a CourseController FMU"))?
@@ -447,7 +470,9 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
         let mut sys = System::new(&s, &mut cache, &extra)?;
         let mut trace = Trace::default();
         let m = sys.run(&[], |t, row| trace.push(t, row))?;
-        print_metrics(&format!("law {law} ({})", LawArg::label(law)), &m);
+        let label = format!("law {law} ({})", LawArg::label(law));
+        print_metrics(&label, &m);
+        warn_if_diverged(&label, &m);
         let (rmse, dc) = SPEC[(law - 1) as usize];
         table.push_str(&format!(
             "| {law} {} | {:.6} | {:.5} | {:.4} | {:.2} | {:.2} | {:.4} | {rmse} ({:+.2} %) / {dc} ({:+.2} %) |\n",

@@ -63,6 +63,21 @@ impl FmuCache {
     }
 }
 
+/// The error for a reference naming a variable its instance does not have.
+fn unknown_variable(instance: &str, e: impl std::fmt::Display) -> anyhow::Error {
+    anyhow!("instance '{instance}': {e}")
+}
+
+/// Checks that `reference` (`instance.variable`) names a variable of an FMU
+/// of `scenario`, loading only model descriptions; the error names the
+/// instance, its FMU and the nearest names.
+pub fn check_variable(scenario: &Scenario, cache: &mut FmuCache, reference: &str) -> Result<()> {
+    let (i, var) = scenario.split(reference)?;
+    let fmu = cache.get(&scenario.fmus[i].fmu, scenario.base_dir.as_deref())?;
+    fmu.model_description().variable(var).map_err(|e| unknown_variable(&scenario.fmus[i].name, e))?;
+    Ok(())
+}
+
 /// A resolved `instance.variable`, to set a value without name lookups.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Target {
@@ -196,10 +211,13 @@ impl System {
     /// parameters and recorded columns (`extra_columns` are `instance.variable`
     /// references recorded after the six signals), and plans the propagation.
     pub fn new(scenario: &Scenario, cache: &mut FmuCache, extra_columns: &[String]) -> Result<System> {
-        Self::build(scenario, cache, extra_columns).with_context(|| match &scenario.source {
-            Some(p) => format!("scenario file {}", p.display()),
-            None => "the built-in paper scenario".to_string(),
-        })
+        // Only a file is worth naming: the built-in scenario has no settings
+        // of its own, so an error there comes from the command line's.
+        let built = Self::build(scenario, cache, extra_columns);
+        match &scenario.source {
+            Some(p) => built.with_context(|| format!("scenario file {}", p.display())),
+            None => built,
+        }
     }
 
     fn build(scenario: &Scenario, cache: &mut FmuCache, extra_columns: &[String]) -> Result<System> {
@@ -286,10 +304,25 @@ impl System {
     pub fn resolve(&self, reference: &str) -> Result<Target> {
         let (member, var) = self.scenario.split(reference)?;
         let md = self.members[member].instance.model_description();
-        let v = md.variable(var).map_err(|e| anyhow!("'{reference}': {e}"))?;
+        let v = md.variable(var).map_err(|e| unknown_variable(&self.members[member].name, e))?;
         let kind =
             base_of(&v.kind).ok_or_else(|| anyhow!("'{reference}' is a String variable, which is not supported"))?;
         Ok(Target { member, vr: v.value_reference, kind })
+    }
+
+    /// `instance.variable` of a resolved target, for messages.
+    pub fn name_of(&self, t: Target) -> String {
+        let m = &self.members[t.member];
+        let var = m
+            .instance
+            .model_description()
+            .variables
+            .iter()
+            .find(|v| v.value_reference == t.vr && base_of(&v.kind) == Some(t.kind));
+        match var {
+            Some(v) => format!("{}.{}", m.name, v.name),
+            None => format!("{}.vr{}", m.name, t.vr),
+        }
     }
 
     fn check_value(&self, t: Target, value: Value, name: &str) -> Result<()> {
@@ -451,7 +484,7 @@ impl System {
         applied?;
         for (t, v) in overrides {
             self.check_value(*t, *v, "override")?;
-            let name = format!("{}.vr{}", self.members[t.member].name, t.vr);
+            let name = self.name_of(*t);
             self.apply(*t, *v, &name)?;
         }
         for u in &mut self.members {

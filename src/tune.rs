@@ -5,6 +5,7 @@
 
 use std::collections::BTreeMap;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::{Result, anyhow, bail};
 use fmi2::import::VarKind;
@@ -152,10 +153,24 @@ pub struct TuneReport {
     pub particles: usize,
     /// Update rounds after the initial swarm.
     pub iterations: usize,
-    /// Co-simulations run: particles · (iterations + 1).
+    /// PSO evaluations: particles · (iterations + 1).
     pub evaluations: usize,
+    /// Every co-simulation run: the PSO's evaluations plus the one at the
+    /// scenario's own values that gives `initial_fitness`.
+    pub co_simulations: usize,
+    /// Co-simulations the FMUs refused (a parameter out of their domain, or a
+    /// state that diverged into a refused one), each scored +∞.
+    pub refused: usize,
     /// Per-iteration history.
     pub history: Vec<HistoryEntry>,
+    /// One refused candidate (the smallest position) and the FMU's message,
+    /// for the warning on the console; not in the JSON.
+    #[serde(skip)]
+    pub refused_example: Option<(BTreeMap<String, f64>, String)>,
+}
+
+fn named_values(settings: &TuneSettings, x: &[f64]) -> BTreeMap<String, f64> {
+    settings.params.iter().zip(x).map(|(p, v)| (p.name.clone(), *v)).collect()
 }
 
 /// The start value a scenario gives a parameter: its `[parameters]` entry, else
@@ -193,6 +208,8 @@ pub fn tune(
         settings.params.iter().map(|p| start_value(scenario, &mut cache, &p.name)).collect::<Result<_>>()?;
     let duration = scenario.simulation.stop - scenario.simulation.start;
     let pool = Mutex::new(vec![first]);
+    let runs = AtomicUsize::new(0);
+    let refusals: Mutex<Vec<(Vec<f64>, String)>> = Mutex::new(Vec::new());
     let make = || -> Result<System> {
         let mut c = cache.clone();
         System::new(scenario, &mut c, &[])
@@ -206,9 +223,15 @@ pub fn tune(
         let overrides: Vec<(Target, Value)> = targets.iter().zip(x).map(|(t, v)| (*t, Value::Real(*v))).collect();
         // A parameter the FMU refuses, or a run that diverges into a refused
         // state, is a bad candidate, not a failed tuning run.
+        runs.fetch_add(1, Ordering::Relaxed);
         let f = match sys.run(&overrides, |_, _| {}) {
             Ok(m) => settings.fitness.of(&m, duration, settings.rudder_weight),
-            Err(_) => f64::INFINITY,
+            Err(e) => {
+                if let Ok(mut r) = refusals.lock() {
+                    r.push((x.to_vec(), format!("{e:#}")));
+                }
+                f64::INFINITY
+            }
         };
         if let Ok(mut p) = pool.lock() {
             p.push(sys);
@@ -219,6 +242,12 @@ pub fn tune(
     let bounds: Vec<Bound> = settings.params.iter().map(|p| Bound::new(p.name.clone(), p.lo, p.hi)).collect();
     let opts = PsoOptions { initial: Some(start), ..opts.clone() };
     let result = pso::minimize(&bounds, &opts, evaluate, progress).map_err(|e| anyhow!("{e}"))?;
+    let mut refusals = refusals.into_inner().unwrap_or_default();
+    // The order of the parallel evaluations varies; the example reported does not.
+    refusals.sort_by(|a, b| {
+        a.0.iter().zip(&b.0).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let refused_example = refusals.first().map(|(x, m)| (named_values(settings, x), m.clone()));
     let named = |x: &[f64]| settings.params.iter().zip(x).map(|(p, v)| (p.name.clone(), *v)).collect();
     Ok(TuneReport {
         best_parameters: named(&result.best_position),
@@ -229,6 +258,9 @@ pub fn tune(
         particles: opts.particles,
         iterations: opts.iterations,
         evaluations: result.evaluations,
+        co_simulations: runs.load(Ordering::Relaxed),
+        refused: refusals.len(),
+        refused_example,
         history: result
             .history
             .iter()

@@ -159,3 +159,91 @@ fn scenarios_naming_unknown_variables_in_connections_or_signals_are_errors() {
         assert!(!out.contains("panicked"), "{name} panicked: {out}");
     }
 }
+
+#[test]
+fn tune_counts_and_reports_refused_candidates() {
+    // σ ≤ 0 is outside the controller's domain: about half of this range is refused.
+    let out = tmp("refused.json");
+    let o = helmsman(&[
+        "tune",
+        "--param",
+        "controller.sigma=-1:1",
+        "--particles",
+        "6",
+        "--iterations",
+        "2",
+        "--seed",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let console = text(&o);
+    assert!(o.status.success(), "{console}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let refused = v["refused"].as_u64().unwrap();
+    assert!(refused > 0, "no refused candidate counted: {v}");
+    assert!(console.contains(&format!("warning: the FMUs refused {refused} of")), "{console}");
+    assert!(console.contains("sigma") && console.contains("must be > 0"), "the FMU's message is missing: {console}");
+    // The console and the JSON count the same co-simulations.
+    assert_eq!(v["evaluations"].as_u64().unwrap(), 18);
+    let runs = v["co_simulations"].as_u64().unwrap();
+    assert_eq!(runs, 19, "18 PSO evaluations + the scenario's own point");
+    assert!(console.contains(&format!("{runs} co-simulations (18 PSO evaluations")), "{console}");
+}
+
+#[test]
+fn tune_spells_the_fitness_one_way() {
+    let out = tmp("spelling.json");
+    let o = helmsman(&[
+        "tune",
+        "--fitness",
+        "heading-rmse",
+        "--particles",
+        "2",
+        "--iterations",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let console = text(&o);
+    assert!(o.status.success(), "{console}");
+    assert!(console.contains("best heading-rmse = "), "{console}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["fitness"], "heading-rmse");
+    assert!(!text(&o).contains("HeadingRmse"), "{console}");
+    assert_eq!(v["refused"].as_u64(), Some(0));
+}
+
+#[test]
+fn simulate_and_compare_warn_on_a_diverged_run() {
+    // The printed PD sign is positive feedback for K < 0: the run diverges.
+    let o = helmsman(&["simulate", "--law", "pd", "--set", "controller.literal_pd_sign=true"]);
+    let out = text(&o);
+    assert!(o.status.success(), "a diverged run is still a result: {out}");
+    assert!(out.contains("warning: law 2 (PD) diverged: max |δc| = "), "{out}");
+    let o = helmsman(&["simulate", "--law", "svm"]);
+    assert!(!text(&o).contains("diverged"), "{}", text(&o));
+    let figs = tmp("figs-diverged");
+    let o = helmsman(&["compare", "--set", "controller.literal_pd_sign=true", "--plot", figs.to_str().unwrap()]);
+    let out = text(&o);
+    assert!(o.status.success(), "{out}");
+    assert!(out.contains("warning: law 2 (PD) diverged"), "{out}");
+    assert!(!out.contains("warning: law 1"), "law 1 does not diverge: {out}");
+}
+
+#[test]
+fn an_unknown_set_variable_is_blamed_on_the_set() {
+    for scenario in [None, Some(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/paper.toml"))] {
+        let mut args = vec!["simulate", "--set", "controller.sigmaa=1"];
+        if let Some(s) = scenario {
+            args.extend(["--scenario", s]);
+        }
+        let o = helmsman(&args);
+        let out = text(&o);
+        assert!(!o.status.success(), "{out}");
+        assert!(out.contains("--set 'controller.sigmaa=1'"), "{out}");
+        assert!(out.contains("instance 'controller'") && out.contains("unknown variable 'sigmaa'"), "{out}");
+        assert!(out.contains("did you mean 'sigma'"), "{out}");
+        assert!(!out.contains("built-in paper scenario") && !out.contains("scenario file"), "{out}");
+    }
+}

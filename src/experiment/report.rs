@@ -211,7 +211,7 @@ pub fn report(r: &Results) -> String {
     let _ = writeln!(
         o,
         "{} cases (seed {}): the controller's K, T, α are the ship's times factors drawn uniformly from [0.7, 1.3], \
-         the ship's c_r uniformly from [−3, 0]. ClosedLoopScenario: the paper's (harmonic ψ_d, 10° amplitude, 100 s period, \
+         the ship's c_r uniformly from [−3, 0]. Scenario: the paper's (harmonic ψ_d, 10° amplitude, 100 s period, \
          1.5 °/s pulse at 50–51 s, 150 s at 0.01 s) with the ±35°, 2.3 °/s gear, started on the reference (ψ(0) = 0, \
          r(0) = r_d(0)) so that the heading RMSE measures tracking under mismatch, not the initial transient.\n",
         r.mismatches.len(),

@@ -120,6 +120,37 @@ pub struct Metrics {
     pub rudder_command_total_variation: f64,
 }
 
+/// A rudder command beyond this (rad, 180°) means the run diverged: no rudder
+/// turns that far, so the controller has lost the ship (or its state blew
+/// up). Ships' rudder stops are 35–45°; a converging run of the unconstrained
+/// paper laws may briefly command over 90° (ψ(0) = 30°: 124°), hence the margin.
+pub const DIVERGED_RUDDER_COMMAND: f64 = std::f64::consts::PI;
+
+impl Metrics {
+    /// Why the run counts as diverged, if it does: a non-finite metric, or
+    /// max |δ_c| beyond [`DIVERGED_RUDDER_COMMAND`].
+    pub fn divergence(&self) -> Option<String> {
+        let all = [
+            self.yaw_rate_rmse,
+            self.heading_rmse,
+            self.heading_iae,
+            self.max_abs_rudder_command,
+            self.max_abs_rudder_angle,
+            self.rudder_command_total_variation,
+        ];
+        if all.iter().any(|v| !v.is_finite()) {
+            return Some("a metric is not finite".into());
+        }
+        (self.max_abs_rudder_command > DIVERGED_RUDDER_COMMAND).then(|| {
+            format!(
+                "max |δc| = {:.0}° is beyond {:.0}°, more than any rudder turns",
+                crate::units::to_deg(self.max_abs_rudder_command),
+                crate::units::to_deg(DIVERGED_RUDDER_COMMAND)
+            )
+        })
+    }
+}
+
 /// Incremental metrics, so a co-simulation master need not store the trajectory.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MetricsAccumulator {

@@ -25,7 +25,8 @@ pub mod reference;
 pub mod units;
 
 pub use closed_loop::{
-    ClosedLoopScenario, Metrics, MetricsAccumulator, Plant, Sample, simulate, simulate_collect, simulate_plant,
+    ClosedLoopScenario, DIVERGED_RUDDER_COMMAND, Metrics, MetricsAccumulator, Plant, Sample, simulate,
+    simulate_collect, simulate_plant,
 };
 pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
 pub use mariner::{MarinerParams, MarinerShip};
