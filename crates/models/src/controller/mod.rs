@@ -17,6 +17,7 @@
 mod command_filter;
 mod laws;
 
+use crate::units::deg;
 use crate::{clamp, finite, non_negative, positive};
 use command_filter::Bounded;
 use laws::{Command, Errors, SvmTerms};
@@ -136,42 +137,46 @@ const FILTER_MAX_STEP: f64 = 0.01;
 pub const MAX_SUBSTEPS: u64 = 1_000_000;
 
 impl Default for ControllerParams {
-    /// The paper's gains, PSO result and nominal model (SPEC §2, §4).
+    /// [`ControllerParams::PAPER`].
     fn default() -> Self {
-        Self {
-            law: Law::SvmL2,
-            lambda: 0.1,
-            lambda1: 2.0,
-            lambda2: 2.0,
-            sigma: 0.4356,
-            eps1: 0.1,
-            eps2: 0.1,
-            k1: 5.0,
-            k2: 50.0,
-            mu1: 0.25,
-            r2: 1.0,
-            k: -0.95,
-            t: 10.31,
-            alpha: 81.75,
-            t_e: 0.72,
-            svm_enabled: true,
-            literal_pd_sign: false,
-            literal_zeta_in_command: false,
-            command_limit_enabled: false,
-            command_limit: 35.0_f64.to_radians(),
-            svm_dictionary: false,
-            svm_rate_scale: 0.05,
-            svm_accel_scale: 0.005,
-            filter_rudder_limit: 32.0_f64.to_radians(),
-            filter_rudder_rate_limit: 2.0_f64.to_radians(),
-            filter_omega: 10.0,
-            filter_margin: 0.8,
-            heading_weight: 0.35,
-        }
+        Self::PAPER
     }
 }
 
 impl ControllerParams {
+    /// The paper's gains, PSO result and nominal model (SPEC §2, §4): the
+    /// start values of the CourseController FMU.
+    pub const PAPER: ControllerParams = ControllerParams {
+        law: Law::SvmL2,
+        lambda: 0.1,
+        lambda1: 2.0,
+        lambda2: 2.0,
+        sigma: 0.4356,
+        eps1: 0.1,
+        eps2: 0.1,
+        k1: 5.0,
+        k2: 50.0,
+        mu1: 0.25,
+        r2: 1.0,
+        k: -0.95,
+        t: 10.31,
+        alpha: 81.75,
+        t_e: 0.72,
+        svm_enabled: true,
+        literal_pd_sign: false,
+        literal_zeta_in_command: false,
+        command_limit_enabled: false,
+        command_limit: deg(35.0),
+        svm_dictionary: false,
+        svm_rate_scale: 0.05,
+        svm_accel_scale: 0.005,
+        filter_rudder_limit: deg(32.0),
+        filter_rudder_rate_limit: deg(2.0),
+        filter_omega: 10.0,
+        filter_margin: 0.8,
+        heading_weight: 0.35,
+    };
+
     /// Checks the parameters; the message names the offending parameter and value.
     pub fn validate(&self) -> Result<(), String> {
         non_negative("lambda", self.lambda)?;
@@ -671,6 +676,16 @@ mod tests {
 
     fn inputs(e: f64, e_dot: f64) -> ControllerInputs {
         ControllerInputs { heading_desired: e, yaw_rate_desired: e_dot, ..Default::default() }
+    }
+
+    #[test]
+    fn paper_constant_is_the_default_with_the_old_literals() {
+        let p = ControllerParams::PAPER;
+        assert_eq!(ControllerParams::default(), p);
+        assert_eq!(p.command_limit.to_bits(), 35.0_f64.to_radians().to_bits());
+        assert_eq!(p.filter_rudder_limit.to_bits(), 32.0_f64.to_radians().to_bits());
+        assert_eq!(p.filter_rudder_rate_limit.to_bits(), 2.0_f64.to_radians().to_bits());
+        assert_eq!(p.sigma, 0.4356);
     }
 
     #[test]
