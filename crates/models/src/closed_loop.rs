@@ -8,6 +8,7 @@
 
 use crate::controller::{ControllerInputs, ControllerParams, CourseController};
 use crate::mariner::MarinerShip;
+use crate::math;
 use crate::nomoto::{NomotoParams, NomotoShip};
 use crate::reference::{HeadingReference, ReferenceParams};
 use serde::{Deserialize, Serialize};
@@ -214,8 +215,8 @@ impl MetricsAccumulator {
         }
         let n = self.count as f64;
         Metrics {
-            yaw_rate_rmse: (self.sum_sq_yaw_rate_error / n).sqrt(),
-            heading_rmse: (self.sum_sq_heading_error / n).sqrt(),
+            yaw_rate_rmse: math::sqrt(self.sum_sq_yaw_rate_error / n),
+            heading_rmse: math::sqrt(self.sum_sq_heading_error / n),
             heading_iae: self.sum_abs_heading_error * self.step,
             max_abs_rudder_command: self.max_abs_rudder_command,
             max_abs_rudder_angle: self.max_abs_rudder_angle,

@@ -20,6 +20,7 @@
 pub mod closed_loop;
 pub mod controller;
 pub mod mariner;
+pub mod math;
 pub mod nomoto;
 pub mod reference;
 pub mod units;

@@ -39,7 +39,7 @@ use crate::units::DEG_TO_RAD;
 use nalgebra::{Matrix2, RowSVector, SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
-use crate::{clamp, finite, positive, substep_count};
+use crate::{clamp, finite, math, positive, substep_count};
 
 /// The state vector [Δu, v, r, x_N, y_E, ψ, δ_h] (m/s, m/s, rad/s, m, m, rad, rad).
 pub type State = SVector<f64, 7>;
@@ -194,7 +194,7 @@ impl MarinerParams {
     pub fn derivatives(&self, x: &State, delta_c: f64) -> (State, f64) {
         let (du, v, r, psi, delta) = (x[SURGE_PERTURBATION], x[SWAY], x[YAW_RATE], x[HEADING], x[RUDDER_HYDRO]);
         let u = self.u0 + du;
-        let speed = u.hypot(v);
+        let speed = math::hypot(u, v);
 
         // Prime system with the instantaneous speed (pitfall 4).
         let (u_p, v_p, r_p) = (du / speed, v / speed, r * LENGTH / speed);
@@ -209,7 +209,7 @@ impl MarinerParams {
         let r_dot = scale / LENGTH * acc_p[1];
 
         // Kinematics (§3.4).
-        let (sin, cos) = psi.sin_cos();
+        let (sin, cos) = math::sin_cos(psi);
         let north_dot = u * cos - v * sin;
         let east_dot = u * sin + v * cos;
 
@@ -300,12 +300,12 @@ impl MarinerShip {
 
     /// Total speed U = √((U0 + Δu)² + v²) (m/s).
     pub fn speed(&self) -> f64 {
-        self.surge_speed().hypot(self.sway_speed())
+        math::hypot(self.surge_speed(), self.sway_speed())
     }
 
     /// Course over ground χ = ψ + atan2(v, U0 + Δu) (rad), unwrapped like ψ.
     pub fn course_over_ground(&self) -> f64 {
-        self.heading() + self.sway_speed().atan2(self.surge_speed())
+        self.heading() + math::atan2(self.sway_speed(), self.surge_speed())
     }
 
     /// Checks the parameters and that the state is finite and the rudder

@@ -24,7 +24,7 @@
 //!
 //! Headings are not wrapped: a setpoint of 370° is a turn through 370°.
 
-use crate::{clamp, finite, non_negative, positive, substep_count};
+use crate::{clamp, finite, math, non_negative, positive, substep_count};
 use serde::{Deserialize, Serialize};
 
 /// Longest internal RK4 sub-step of the reference filter (s).
@@ -287,7 +287,7 @@ impl HeadingReference {
         match p.mode {
             ReferenceMode::Harmonic => {
                 let w = 2.0 * std::f64::consts::PI / p.period;
-                let (s, c) = (w * t).sin_cos();
+                let (s, c) = math::sin_cos(w * t);
                 (p.offset + p.amplitude * s, p.amplitude * w * c, -p.amplitude * w * w * s)
             }
             ReferenceMode::Setpoint | ReferenceMode::ShipLimited => {
@@ -406,7 +406,7 @@ mod tests {
         let w = 2.0 * std::f64::consts::PI / 100.0;
         for t in [0.0, 12.345, 25.0, 149.99] {
             let (psi, rd, ad) = r.outputs(t);
-            assert!((psi - a * (w * t).sin()).abs() < 1e-15);
+            assert!((psi - a * math::sin(w * t)).abs() < 1e-15);
             let d = 1e-5;
             let (p1, r1, _) = r.outputs(t + d);
             let (p0, r0, _) = r.outputs(t - d);
@@ -525,7 +525,7 @@ mod tests {
         let h = |r: f64| r + a * r * r * r;
         // (R1)–(R3) hold with equality where they bind.
         assert!((h(lim.max_yaw_rate) - 0.5 * rho * k * p.rudder_limit).abs() < 1e-15);
-        let slope = 1.0 + 3.0 * a * lim.max_yaw_rate.powi(2);
+        let slope = 1.0 + 3.0 * a * math::powi(lim.max_yaw_rate, 2);
         assert!((t * lim.max_yaw_jerk + slope * lim.max_yaw_accel - rho * k * p.rudder_rate_limit).abs() < 1e-15);
         assert!(lim.max_yaw_jerk > 0.0 && lim.max_yaw_accel <= 0.5 * rho * k * p.rudder_limit / t);
         // A 90° change: the rudder the reference itself needs stays within ρ·δ_max,

@@ -5,7 +5,7 @@
 //! stay free of the saturation.
 
 use super::{ControllerInputs, ControllerParams};
-use crate::clamp;
+use crate::{clamp, math};
 
 /// Law 4's bounded heading feedback s(x) = r_max·tanh(λx/r_max) (C1) and
 /// its potential V_e(x) = (1/λ)∫₀ˣ s (C10); λ = 0 is the limit s = 0,
@@ -24,7 +24,7 @@ impl Bounded {
 
     /// s(x) (C1).
     pub(super) fn s(&self, x: f64) -> f64 {
-        self.r_max * (self.lambda * x / self.r_max).tanh()
+        self.r_max * math::tanh(self.lambda * x / self.r_max)
     }
 
     /// s(x)/λ, the cross term of (C5), finite at λ = 0.
@@ -38,8 +38,8 @@ impl Bounded {
             return 0.5 * x * x;
         }
         let u = (self.lambda * x / self.r_max).abs();
-        let ln_cosh = u + (-2.0 * u).exp().ln_1p() - std::f64::consts::LN_2;
-        (self.r_max / self.lambda).powi(2) * ln_cosh
+        let ln_cosh = u + math::ln_1p(math::exp(-2.0 * u)) - std::f64::consts::LN_2;
+        math::powi(self.r_max / self.lambda, 2) * ln_cosh
     }
 }
 

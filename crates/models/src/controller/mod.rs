@@ -18,7 +18,7 @@ mod command_filter;
 mod laws;
 
 use crate::units::deg;
-use crate::{clamp, finite, non_negative, positive};
+use crate::{clamp, finite, math, non_negative, positive};
 use command_filter::Bounded;
 use laws::{Command, Errors, SvmTerms};
 use serde::{Deserialize, Serialize};
@@ -361,7 +361,7 @@ fn finite_all(xs: &[f64]) -> bool {
 pub fn kernel(a: [f64; 2], b: [f64; 2], sigma: f64) -> f64 {
     let d0 = a[0] - b[0];
     let d1 = a[1] - b[1];
-    (-(d0 * d0 + d1 * d1) / (2.0 * sigma * sigma)).exp()
+    math::exp(-(d0 * d0 + d1 * d1) / (2.0 * sigma * sigma))
 }
 
 impl CourseController {
@@ -555,7 +555,7 @@ impl CourseController {
             // H2' learns from ξ (the error its u2 term acts on, as in (32));
             // the printed variant keeps the paper's ζ throughout.
             let err2 = if p.literal_zeta_in_command && p.law != Law::SvmL2Filtered { zeta } else { xi };
-            let norm = (zeta * zeta + xi * xi).sqrt(); // ‖[ζ, ξ]‖, eq. (34)
+            let norm = math::sqrt(zeta * zeta + xi * xi); // ‖[ζ, ξ]‖, eq. (34)
             for i in 0..N {
                 // (33) H1' ← H1' + Ts(ε1·φ·ζ − ε2·|ζ|·H1').
                 h1[i] += ts * (p.eps1 * phi[i] * zeta - p.eps2 * zeta.abs() * h1[i]);
