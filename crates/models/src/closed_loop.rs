@@ -8,13 +8,14 @@
 
 use crate::controller::{ControllerInputs, ControllerParams, CourseController};
 use crate::mariner::MarinerShip;
+use crate::math;
 use crate::nomoto::{NomotoParams, NomotoShip};
 use crate::reference::{HeadingReference, ReferenceParams};
 use serde::{Deserialize, Serialize};
 
 /// A closed-loop experiment: the three models' parameters, start state and timing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Scenario {
+pub struct ClosedLoopScenario {
     /// Ship parameters.
     pub ship: NomotoParams,
     /// ψ(0) (rad).
@@ -29,13 +30,13 @@ pub struct Scenario {
     pub reference: ReferenceParams,
     /// Constant `heading_setpoint` input of the reference (rad) (setpoint mode).
     pub heading_setpoint: f64,
-    /// End time (s); samples run from 0 to round(t_end/step)·step inclusive.
+    /// End time (s), a whole number of steps after 0; samples run from 0 to t_end inclusive.
     pub t_end: f64,
     /// Communication and controller sample step h (s).
     pub step: f64,
 }
 
-impl Scenario {
+impl ClosedLoopScenario {
     /// The paper scenario (SPEC §4): ψ(0) = 10°, 0–150 s, step 0.01 s,
     /// every model at its defaults.
     pub fn paper() -> Self {
@@ -52,24 +53,15 @@ impl Scenario {
         }
     }
 
-    /// Number N of steps; samples are k = 0..=N.
+    /// Number N of steps from 0 to `t_end`; samples are k = 0..=N
+    /// ([`crate::step_count`], the rule the FMI master uses too).
     pub fn steps(&self) -> Result<u64, String> {
-        if !self.step.is_finite() || self.step <= 0.0 {
-            return Err(format!("scenario step = {} must be finite and > 0", self.step));
-        }
-        if !self.t_end.is_finite() || self.t_end < 0.0 {
-            return Err(format!("scenario t_end = {} must be finite and >= 0", self.t_end));
-        }
-        let n = (self.t_end / self.step).round();
-        if n > 1e10 {
-            return Err(format!("scenario needs {n} steps, more than 1e10"));
-        }
-        Ok(n as u64)
+        crate::step_count(0.0, self.t_end, self.step)
     }
 }
 
-impl Default for Scenario {
-    /// Same as [`Scenario::paper`].
+impl Default for ClosedLoopScenario {
+    /// Same as [`ClosedLoopScenario::paper`].
     fn default() -> Self {
         Self::paper()
     }
@@ -127,6 +119,37 @@ pub struct Metrics {
     pub max_abs_rudder_angle: f64,
     /// Σ|δ_c(k) − δ_c(k−1)| (rad).
     pub rudder_command_total_variation: f64,
+}
+
+/// A rudder command beyond this (rad, 180°) means the run diverged: no rudder
+/// turns that far, so the controller has lost the ship (or its state blew
+/// up). Ships' rudder stops are 35–45°; a converging run of the unconstrained
+/// paper laws may briefly command over 90° (ψ(0) = 30°: 124°), hence the margin.
+pub const DIVERGED_RUDDER_COMMAND: f64 = std::f64::consts::PI;
+
+impl Metrics {
+    /// Why the run counts as diverged, if it does: a non-finite metric, or
+    /// max |δ_c| beyond [`DIVERGED_RUDDER_COMMAND`].
+    pub fn divergence(&self) -> Option<String> {
+        let all = [
+            self.yaw_rate_rmse,
+            self.heading_rmse,
+            self.heading_iae,
+            self.max_abs_rudder_command,
+            self.max_abs_rudder_angle,
+            self.rudder_command_total_variation,
+        ];
+        if all.iter().any(|v| !v.is_finite()) {
+            return Some("a metric is not finite".into());
+        }
+        (self.max_abs_rudder_command > DIVERGED_RUDDER_COMMAND).then(|| {
+            format!(
+                "max |δc| = {:.0}° is beyond {:.0}°, more than any rudder turns",
+                crate::units::to_deg(self.max_abs_rudder_command),
+                crate::units::to_deg(DIVERGED_RUDDER_COMMAND)
+            )
+        })
+    }
 }
 
 /// Incremental metrics, so a co-simulation master need not store the trajectory.
@@ -192,8 +215,8 @@ impl MetricsAccumulator {
         }
         let n = self.count as f64;
         Metrics {
-            yaw_rate_rmse: (self.sum_sq_yaw_rate_error / n).sqrt(),
-            heading_rmse: (self.sum_sq_heading_error / n).sqrt(),
+            yaw_rate_rmse: math::sqrt(self.sum_sq_yaw_rate_error / n),
+            heading_rmse: math::sqrt(self.sum_sq_heading_error / n),
             heading_iae: self.sum_abs_heading_error * self.step,
             max_abs_rudder_command: self.max_abs_rudder_command,
             max_abs_rudder_angle: self.max_abs_rudder_angle,
@@ -252,7 +275,7 @@ impl Plant for MarinerShip {
 /// Runs the scenario, calling `on_sample` at every sample k = 0..=N, and
 /// returns the metrics. Fails (naming the model and time) if a parameter is
 /// invalid or a model refuses a step, e.g. because its state diverged.
-pub fn simulate(s: &Scenario, on_sample: impl FnMut(&Sample)) -> Result<Metrics, String> {
+pub fn simulate(s: &ClosedLoopScenario, on_sample: impl FnMut(&Sample)) -> Result<Metrics, String> {
     s.ship.validate().map_err(|e| format!("ship: {e}"))?;
     let mut ship = NomotoShip::new(s.ship.clone(), s.heading_start, s.yaw_rate_start, s.rudder_angle_start);
     ship.validate_state().map_err(|e| format!("ship: {e}"))?;
@@ -264,7 +287,7 @@ pub fn simulate(s: &Scenario, on_sample: impl FnMut(&Sample)) -> Result<Metrics,
 /// (`s.ship` and the start state are then unused).
 pub fn simulate_plant(
     ship: &mut impl Plant,
-    s: &Scenario,
+    s: &ClosedLoopScenario,
     mut on_sample: impl FnMut(&Sample),
 ) -> Result<Metrics, String> {
     s.controller.validate().map_err(|e| format!("controller: {e}"))?;
@@ -320,7 +343,7 @@ pub fn simulate_plant(
 }
 
 /// [`simulate`] that also returns every sample.
-pub fn simulate_collect(s: &Scenario) -> Result<(Vec<Sample>, Metrics), String> {
+pub fn simulate_collect(s: &ClosedLoopScenario) -> Result<(Vec<Sample>, Metrics), String> {
     let mut samples = Vec::with_capacity(s.steps()?.saturating_add(1).min(1 << 24) as usize);
     let metrics = simulate(s, |x| samples.push(x.clone()))?;
     Ok((samples, metrics))
@@ -357,15 +380,18 @@ mod tests {
 
     #[test]
     fn samples_cover_zero_to_t_end_on_the_k_h_grid() {
-        let s = Scenario { t_end: 1.0, step: 0.1, ..Scenario::paper() };
+        let s = ClosedLoopScenario { t_end: 1.0, step: 0.1, ..ClosedLoopScenario::paper() };
         let (samples, _) = simulate_collect(&s).unwrap();
         assert_eq!(samples.len(), 11);
         for (k, x) in samples.iter().enumerate() {
             assert_eq!(x.time, k as f64 * 0.1);
         }
         assert_eq!(samples[0].heading, 10.0_f64.to_radians());
-        assert!(simulate(&Scenario { step: 0.0, ..Scenario::paper() }, |_| {}).is_err());
-        let bad = Scenario { controller: ControllerParams { sigma: -1.0, ..Default::default() }, ..Scenario::paper() };
+        assert!(simulate(&ClosedLoopScenario { step: 0.0, ..ClosedLoopScenario::paper() }, |_| {}).is_err());
+        let bad = ClosedLoopScenario {
+            controller: ControllerParams { sigma: -1.0, ..Default::default() },
+            ..ClosedLoopScenario::paper()
+        };
         assert!(simulate(&bad, |_| {}).unwrap_err().contains("sigma"));
     }
 }

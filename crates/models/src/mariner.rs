@@ -35,10 +35,11 @@
 //! δ̇_h = clamp((−clamp(δ_c, ±δ_max) − δ_h) / 1 s, ±δ̇_max)       δ_max = 40°, δ̇_max = 5 °/s
 //! ```
 
+use crate::units::DEG_TO_RAD;
 use nalgebra::{Matrix2, RowSVector, SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
-use crate::{clamp, finite, positive, substep_count};
+use crate::{clamp, finite, math, positive, substep_count};
 
 /// The state vector [Δu, v, r, x_N, y_E, ψ, δ_h] (m/s, m/s, rad/s, m, m, rad, rad).
 pub type State = SVector<f64, 7>;
@@ -71,8 +72,6 @@ pub const NOMINAL_SPEED: f64 = 7.7175;
 /// Time constant of the rudder servo (s): the source's "δ_c − δ" with no
 /// time constant is a first-order lag with τ = 1 s.
 pub const SERVO_TIME_CONSTANT: f64 = 1.0;
-
-const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The hydrodynamic coefficients of `mariner.md` §1 and §3 in the prime system
 /// (the tables' values × 10⁻⁵; x_G' is already non-dimensional).
@@ -170,7 +169,12 @@ impl Default for MarinerParams {
     /// The source's values: U0 = 7.7175 m/s, 40°, 5 °/s; RK4 at 0.05 s as in
     /// the reference results of `mariner.md` §5–§6.
     fn default() -> Self {
-        Self { u0: NOMINAL_SPEED, rudder_limit: 40.0 * DEG, rudder_rate_limit: 5.0 * DEG, internal_step: 0.05 }
+        Self {
+            u0: NOMINAL_SPEED,
+            rudder_limit: 40.0 * DEG_TO_RAD,
+            rudder_rate_limit: 5.0 * DEG_TO_RAD,
+            internal_step: 0.05,
+        }
     }
 }
 
@@ -190,7 +194,7 @@ impl MarinerParams {
     pub fn derivatives(&self, x: &State, delta_c: f64) -> (State, f64) {
         let (du, v, r, psi, delta) = (x[SURGE_PERTURBATION], x[SWAY], x[YAW_RATE], x[HEADING], x[RUDDER_HYDRO]);
         let u = self.u0 + du;
-        let speed = u.hypot(v);
+        let speed = math::hypot(u, v);
 
         // Prime system with the instantaneous speed (pitfall 4).
         let (u_p, v_p, r_p) = (du / speed, v / speed, r * LENGTH / speed);
@@ -205,7 +209,7 @@ impl MarinerParams {
         let r_dot = scale / LENGTH * acc_p[1];
 
         // Kinematics (§3.4).
-        let (sin, cos) = psi.sin_cos();
+        let (sin, cos) = math::sin_cos(psi);
         let north_dot = u * cos - v * sin;
         let east_dot = u * sin + v * cos;
 
@@ -296,12 +300,12 @@ impl MarinerShip {
 
     /// Total speed U = √((U0 + Δu)² + v²) (m/s).
     pub fn speed(&self) -> f64 {
-        self.surge_speed().hypot(self.sway_speed())
+        math::hypot(self.surge_speed(), self.sway_speed())
     }
 
     /// Course over ground χ = ψ + atan2(v, U0 + Δu) (rad), unwrapped like ψ.
     pub fn course_over_ground(&self) -> f64 {
-        self.heading() + self.sway_speed().atan2(self.surge_speed())
+        self.heading() + math::atan2(self.sway_speed(), self.surge_speed())
     }
 
     /// Checks the parameters and that the state is finite and the rudder
@@ -368,7 +372,7 @@ impl MarinerShip {
 mod tests {
     use super::*;
 
-    const D: f64 = DEG;
+    const D: f64 = DEG_TO_RAD;
 
     fn ship(state: [f64; 7]) -> MarinerShip {
         MarinerShip::new(MarinerParams::default(), state)

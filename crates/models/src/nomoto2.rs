@@ -101,8 +101,8 @@ impl Nomoto2Params {
         for (i, &ti) in taus.iter().enumerate() {
             let others: f64 = taus.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, &tj)| 1.0 - tj / ti).product();
             let c = (1.0 - self.t3 / ti) / others;
-            r -= c * (-t / ti).exp();
-            psi -= c * ti * (1.0 - (-t / ti).exp());
+            r -= c * crate::math::exp(-t / ti);
+            psi -= c * ti * (1.0 - crate::math::exp(-t / ti));
         }
         (self.k * delta_c * psi, self.k * delta_c * r)
     }
