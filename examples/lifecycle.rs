@@ -3,15 +3,17 @@
 //! FMU, instantiate → setup → initialize → steps with set/get → get, serialize,
 //! deserialize, set, overwrite and free FMU states → a refused call (the error
 //! path with its message) → reset → a second run → terminate → free; every
-//! 10th cycle also a refused fmi2Instantiate (wrong GUID), every 2500th a
-//! fresh load of the .fmu (unzip, dlopen, dlclose).
+//! 10th cycle also a refused fmi2Instantiate (wrong GUID) and a refused second
+//! fmi2FreeInstance (the freed instance's memory is quarantined, then released),
+//! every 2500th a fresh load of the .fmu (unzip, dlopen, dlclose: the
+//! quarantine is released on unload).
 //!
 //!     cargo run --release --example lifecycle -- [cycles]    (default 1000)
 
 use std::error::Error;
 
-use fmi2::import::probe::{self, Guid, InstantiateArgs};
 use fmi2::import::{Causality, Fmu, Instance, VarKind};
+use fmi2_testkit::probe::{self, Guid, InstantiateArgs};
 
 /// Real inputs and outputs of an FMU, by value reference.
 fn reals(fmu: &Fmu, causality: Causality) -> Vec<u32> {
@@ -58,6 +60,8 @@ fn cycle(fmu: &Fmu, inputs: &[u32], outputs: &[u32], k: usize) -> Result<f64, Bo
     if k.is_multiple_of(10) {
         let wrong = InstantiateArgs { guid: Guid::Given("{not-this-fmu}"), ..Default::default() };
         assert!(!probe::instantiate_with(fmu, &wrong).created);
+        let twice = probe::free_twice(fmu);
+        assert!(twice.survivor_works && !twice.messages.is_empty(), "a second free: {twice:?}");
     }
     Ok(sum)
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs examples/lifecycle.rs (whole FMU lifecycles through the C ABI, for every
 # FMU) under valgrind memcheck and fails on any definitely lost byte or memory
-# error. Not part of scripts/test.sh (about 10 minutes for the default).
+# error. scripts/test.sh runs 300 cycles; the default takes a few minutes.
 #
 #   scripts/leakcheck.sh [cycles]     (default 10000)
 set -euo pipefail

@@ -8,6 +8,9 @@ cargo build --release --locked --all-targets
 cargo test --release --locked
 # A CI-sized leak check (300 lifecycles of every FMU under valgrind, ~10 s).
 scripts/leakcheck.sh 300
+# Fuzz smoke test: every target of fuzz/ for 20 s from the committed seeds; fails on a
+# crash or on a harness that no longer reaches the code (installs cargo-fuzz if missing).
+scripts/fuzz.sh 20
 # rust-fmi's `fmi` crate as an independent importer (needs libclang-dev, see setup.sh).
 cargo test --release --locked -p crosscheck-rust-fmi
 # FMI Cross-Check artefacts in target/cross-check/, checked by tests/crosstool/test_cross_check.py.

@@ -15,9 +15,9 @@ use std::os::unix::process::ExitStatusExt;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use fmi2::import::probe::{self, ArrayCall, Callbacks, Guid, InstantiateArgs, NullCall};
 use fmi2::import::{CallError, Causality, Fmu, FmuState, Instance, ScalarVariable, VarKind, Variability};
 use fmi2::types::{fmi2Status, fmi2StatusKind};
+use fmi2_testkit::probe::{self, ArrayCall, Callbacks, Guid, InstantiateArgs, NullCall};
 
 const CASE_VAR: &str = "HELMSMAN_BATTERY_CASE";
 const CHILD_TIMEOUT: Duration = Duration::from_secs(180);
@@ -120,6 +120,7 @@ fn child() {
         "bit_flips" => bit_flips(&cx),
         "forged_states" => forged_states(&cx),
         "foreign_states" => foreign_states(&cx),
+        "double_free" => double_free(&cx),
         other => panic!("unknown case {other}"),
     }
     println!("BATTERY-OK {case} {id}");
@@ -174,6 +175,7 @@ mod case {
         bit_flips,
         forged_states,
         foreign_states,
+        double_free,
     );
 }
 
@@ -1178,4 +1180,24 @@ fn foreign_states(cx: &Ctx) {
     assert!(msgs.iter().filter(|m| m.contains("freed")).count() >= 2, "{}: {msgs:?}", cx.id);
     i.reset().unwrap();
     println!("  a freed state: refused twice with a message");
+}
+
+/// A second fmi2FreeInstance of a freed component (undefined behaviour in FMI
+/// 2.0, made as harmless as the standard allows): no crash, a message naming
+/// it, and the instance made in between (the one a plain allocator would put
+/// at the freed address) is neither freed nor disturbed.
+fn double_free(cx: &Ctx) {
+    let seen = probe::free_twice(&cx.fmu);
+    assert!(seen.survivor_works, "{}: the second free disturbed a new instance", cx.id);
+    assert!(
+        seen.messages.iter().any(|m| m.contains("freed already") && m.contains("undefined behaviour")),
+        "{}: the second free was not logged: {:?}",
+        cx.id,
+        seen.messages
+    );
+    println!("  fmi2FreeInstance twice: refused, logged ({:?}), the new instance intact", seen.messages);
+    // And a live instance keeps working after others were freed twice.
+    let mut live = cx.reach(Ph::Stepping);
+    let _ = probe::free_twice(&cx.fmu);
+    assert_eq!(cx.continue_run(&mut live, Ph::Stepping), cx.after[&Ph::Stepping]);
 }

@@ -3,8 +3,8 @@
 //! irregular communication steps, bit-identical replay from serialized states,
 //! and the refusal of every bad input of SPEC §6 by every FMU.
 
-use fmi2::import::probe::{self, ArrayCall};
 use fmi2::import::{CallError, Fmu, Instance};
+use fmi2_testkit::probe::{self, ArrayCall};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const MODELS: [&str; 4] = ["NomotoShip", "CourseController", "HeadingReference", "MarinerShip"];

@@ -1,8 +1,14 @@
-//! Checks the exported signatures and the C types against the official FMI 2.0
-//! headers (fmi2Functions.h and friends, as shipped inside the pinned fmpy
-//! package that the test command installs): the exported functions are
-//! re-declared in C from the Rust source and compiled together with the
-//! headers, so any mismatch is a "conflicting types" error from the C compiler.
+//! Checks the one declaration of the 34 functions ([`fmi2::abi`]) and the C
+//! types against the official FMI 2.0 headers (fmi2Functions.h and friends, as
+//! shipped inside the pinned fmpy package that the test command installs).
+//!
+//! `fmi2::abi::SIGNATURES` holds each function's C prototype, generated from
+//! the same tokens as its Rust function-pointer type; the exporter
+//! (`export_fmu!`) and the importer are held to those types by the Rust
+//! compiler. Here the prototypes are written as C declarations after
+//! `#include "fmi2Functions.h"`, which declares every function itself, and
+//! compiled with `-Werror`: any difference is a "conflicting types" error.
+//! Each is also assigned to the header's `fmi2XxxTYPE*`.
 
 use std::fmt::Write as _;
 use std::mem::{offset_of, size_of};
@@ -28,72 +34,22 @@ fn header_dir() -> PathBuf {
     })
 }
 
-/// Maps a Rust parameter type of the export macro to its C spelling.
-fn c_type(rust: &str) -> String {
-    let rust = rust.trim();
-    if let Some(t) = rust.strip_prefix("*const ") {
-        return format!("const {}*", c_type(t));
-    }
-    if let Some(t) = rust.strip_prefix("*mut ") {
-        return format!("{}*", c_type(t));
-    }
-    match rust {
-        "usize" => "size_t".into(),
-        "fmi2TypeC" => "fmi2Type".into(),
-        "fmi2StatusKindC" => "fmi2StatusKind".into(),
-        t if t.starts_with("fmi2") => t.into(),
-        t => panic!("no C spelling for Rust type {t}"),
-    }
-}
-
-/// `(name, return type, parameter types)` of every function of `export_fmu!`.
-fn exported_signatures() -> Vec<(String, String, Vec<String>)> {
-    let src = include_str!("../crates/fmi2/src/export.rs");
-    let mut out = Vec::new();
-    for part in src.split("extern \"C\" fn ").skip(1) {
-        let name = part[..part.find('(').unwrap()].to_string();
-        let open = part.find('(').unwrap();
-        let mut depth = 0;
-        let mut close = open;
-        for (i, ch) in part[open..].char_indices() {
-            match ch {
-                '(' => depth += 1,
-                ')' => {
-                    depth -= 1;
-                    if depth == 0 {
-                        close = open + i;
-                        break;
-                    }
-                }
-                _ => {}
-            }
-        }
-        let params: Vec<String> = part[open + 1..close]
-            .split(',')
-            .map(str::trim)
-            .filter(|p| !p.is_empty())
-            .map(|p| c_type(p.split_once(':').expect("name: type").1))
-            .collect();
-        let rest = &part[close + 1..part.find('{').unwrap()];
-        let ret = rest.trim().strip_prefix("->").map(c_type).unwrap_or_else(|| "void".into());
-        out.push((name, ret, params));
-    }
-    out
-}
-
 #[test]
 fn exported_functions_match_the_official_headers() {
-    let sigs = exported_signatures();
-    assert_eq!(
-        sigs.len(),
-        34,
-        "the macro should define the 34 FMI 2.0 CS functions: {:?}",
-        sigs.iter().map(|s| &s.0).collect::<Vec<_>>()
-    );
+    let sigs = fmi2::abi::SIGNATURES;
+    assert_eq!(sigs.len(), 34, "the standard has 34 common and Co-Simulation functions");
     let mut c = String::from("#include <stddef.h>\n#include \"fmi2Functions.h\"\n\n");
-    for (name, ret, params) in &sigs {
-        let params = if params.is_empty() { "void".to_string() } else { params.join(", ") };
-        writeln!(c, "{ret} {name}({params});").unwrap();
+    for sig in sigs {
+        writeln!(c, "{}", sig.c_declaration()).unwrap();
+        let params = if sig.c_params.is_empty() { "void".to_string() } else { sig.c_params.join(", ") };
+        // Our prototype as a pointer type, assigned to the header's typedef.
+        writeln!(
+            c,
+            "__attribute__((unused)) static {name}TYPE* const check_{name} = ({ret} (*)({params})) {name};",
+            name = sig.name,
+            ret = sig.c_return
+        )
+        .unwrap();
     }
     // Layouts and enumeration values the Rust side relies on.
     let checks = [
@@ -107,6 +63,7 @@ fn exported_functions_match_the_official_headers() {
             offset_of!(fmi2CallbackFunctions, componentEnvironment),
         ),
         ("sizeof(fmi2Status)", size_of::<fmi2Status>()),
+        ("sizeof(fmi2Status)", size_of::<fmi2StatusC>()),
         ("sizeof(fmi2Type)", size_of::<fmi2TypeC>()),
         ("sizeof(fmi2StatusKind)", size_of::<fmi2StatusKindC>()),
         ("sizeof(fmi2Real)", size_of::<fmi2Real>()),

@@ -3,7 +3,10 @@
 //! model, run the scenario concurrently (each thread its own control law, and
 //! twice, reusing the instances through fmi2Reset); every trajectory must be
 //! bit-identical to a serial run of the same law. And the FMU libraries hold no
-//! writable static data of their own (no global mutable state to share).
+//! writable static data of their own but one: the export layer's registry of
+//! live instances (a mutex, touched only by fmi2Instantiate and
+//! fmi2FreeInstance, so that a second free is recognised without reading freed
+//! memory). No model state is shared between instances.
 
 use std::process::Command;
 use std::sync::{Arc, Barrier};
@@ -99,7 +102,9 @@ fn writable_symbols(lib: &std::path::Path) -> (Vec<(String, String)>, usize) {
         // "ADDRESS FLAGS SECTION\tSIZE NAME"
         let Some((left, right)) = line.split_once('\t') else { continue };
         let Some(section) = left.split_whitespace().last() else { continue };
-        let name = right.split_whitespace().skip(1).collect::<Vec<_>>().join(" ");
+        // "SIZE [.hidden] NAME": visibility is not part of the name (missing
+        // this let hidden symbols of our crates slip through).
+        let name = right.split_whitespace().skip(1).filter(|w| *w != ".hidden").collect::<Vec<_>>().join(" ");
         total += 1;
         let is_writable = matches!(section, ".data" | ".bss" | ".tdata" | ".tbss")
             || (section.starts_with(".data.") && !section.starts_with(".data.rel.ro"))
@@ -126,9 +131,13 @@ fn the_fmu_libraries_have_no_writable_static_data_of_their_own() {
         assert!(writable.iter().any(|(_, n)| n.starts_with("std::")), "{id}: no writable std symbol found");
         let mine: Vec<&(String, String)> =
             writable.iter().filter(|(_, n)| ours.iter().any(|p| n.starts_with(p.as_str()))).collect();
-        assert!(mine.is_empty(), "{id}: writable static data of the project's own crates: {mine:?}");
+        // The one allowed: the instance registry (see fmi2::export::registry).
+        const REGISTRY: &str = "fmi2::export::registry::REGISTRY";
+        assert!(mine.iter().any(|(_, n)| n == REGISTRY), "{id}: the instance registry was not found: {mine:?}");
+        let others: Vec<_> = mine.iter().filter(|(_, n)| n != REGISTRY).collect();
+        assert!(others.is_empty(), "{id}: writable static data of the project's own crates: {others:?}");
         println!(
-            "{id}: {total} symbols, {} in writable data, none of them the project's (std's: {})",
+            "{id}: {total} symbols, {} in writable data, of the project's only the instance registry (std's: {})",
             writable.len(),
             writable.iter().map(|(_, n)| n.as_str()).take(8).collect::<Vec<_>>().join(", ")
         );

@@ -1,12 +1,13 @@
-//! FMI 2.0 Co-Simulation for Rust: the C types, an export layer that turns a plain
-//! [`Model`] into the 34 functions of the standard, the modelDescription writer and
-//! an importer. Every `unsafe` of the project lives in this crate.
+//! FMI 2.0 Co-Simulation for Rust: the C types, the function-pointer types of
+//! the standard's 34 functions (defined once, [`abi`]), an export layer that
+//! turns a plain [`Model`] into those functions, the modelDescription writer
+//! and an importer. Every `unsafe` of the project's shipped code lives in this
+//! crate.
 
+pub mod abi;
 pub mod types;
 
 pub mod export;
-#[cfg(feature = "fuzzing")]
-pub mod fuzzing;
 #[cfg(feature = "import")]
 pub mod import;
 pub mod model;

@@ -84,6 +84,10 @@ pub enum fmi2Type {
 pub type fmi2TypeC = c_int;
 /// `fmi2StatusKind` as it crosses the C ABI (see [`fmi2TypeC`]).
 pub type fmi2StatusKindC = c_int;
+/// `fmi2Status` as it crosses the C ABI (results and the out-parameter of
+/// `fmi2GetStatus`): a library may return any int, and an importer must not
+/// hold it as a Rust enum before checking it ([`fmi2Status::from_raw`]).
+pub type fmi2StatusC = c_int;
 
 /// Which status `fmi2Get*Status` asks for.
 #[repr(C)]

@@ -152,6 +152,74 @@ impl Env {
     }
 }
 
+/// The callbacks the importer gives an FMU (its C logger, which records every
+/// message, and the memory functions), owned on their own: for code that calls
+/// an FMU's functions directly through [`Functions`](super::Functions), e.g.
+/// test harnesses passing deliberately odd arguments to `fmi2Instantiate`.
+///
+/// The environment lives at a stable heap address until this value is
+/// dropped; every component made with [`CallbackEnv::callbacks`] must be freed
+/// before that (the standard requires the callbacks to stay valid for the
+/// instance's lifetime).
+pub struct CallbackEnv {
+    env: ptr::NonNull<Env>,
+}
+
+impl CallbackEnv {
+    /// A new environment; a NUL in `instance_name` becomes a space.
+    pub fn new(instance_name: &str) -> Self {
+        let name = CString::new(instance_name.replace('\0', " ")).unwrap_or_default();
+        CallbackEnv { env: Env::new_raw(name) }
+    }
+
+    fn env(&self) -> &Env {
+        // SAFETY: `env` comes from `Env::new_raw` and is freed only in `drop`;
+        // only shared references to it exist.
+        unsafe { self.env.as_ref() }
+    }
+
+    /// The `fmi2CallbackFunctions` to pass to `fmi2Instantiate` (its
+    /// `componentEnvironment` is this environment).
+    pub fn callbacks(&self) -> fmi2CallbackFunctions {
+        self.env().callbacks
+    }
+
+    /// The instance name this environment was made with, as a C string.
+    pub fn instance_name(&self) -> &CStr {
+        &self.env().instance_name
+    }
+
+    /// Sequence number the next message will get: take it before a call to
+    /// find the messages logged during it with [`CallbackEnv::texts_since`].
+    pub fn mark(&self) -> u64 {
+        self.env().mark()
+    }
+
+    /// Texts of the kept messages logged since `mark`, oldest first.
+    pub fn texts_since(&self, mark: u64) -> Vec<String> {
+        self.env().texts_since(mark)
+    }
+
+    /// Copies of the messages kept (the last [`MESSAGE_CAPACITY`]).
+    pub fn messages(&self) -> Vec<LogMessage> {
+        self.env().messages()
+    }
+}
+
+impl Drop for CallbackEnv {
+    fn drop(&mut self) {
+        // SAFETY: made by `Env::new_raw`, freed once here; by the type's
+        // contract no live component uses it any more.
+        unsafe { Env::free(self.env) };
+    }
+}
+
+impl std::fmt::Debug for CallbackEnv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CallbackEnv").field("instance_name", &self.env().name).finish_non_exhaustive()
+    }
+}
+
 /// A C string as an owned Rust string; NULL is empty, invalid UTF-8 replaced.
 ///
 /// # Safety

@@ -30,7 +30,6 @@ mod error;
 pub mod functions;
 mod instance;
 pub(crate) mod logger;
-pub mod probe;
 
 use std::ffi::{CStr, CString};
 use std::fs;
@@ -47,7 +46,7 @@ pub use description::{
 pub use error::{CallError, Fmi2Ok, ImportError};
 pub use functions::Functions;
 pub use instance::{FmuState, Instance};
-pub use logger::{LOG_TARGET, LogMessage, MESSAGE_CAPACITY};
+pub use logger::{CallbackEnv, LOG_TARGET, LogMessage, MESSAGE_CAPACITY};
 
 /// The folder of `binaries/` for this platform, as named by FMI 2.0.
 pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_pointer_width = "64")) {
@@ -151,7 +150,7 @@ impl Fmu {
         let library = load_library(&binary, &shown)?;
         // SAFETY: the library declares itself an FMI 2.0 Co-Simulation FMU, whose
         // exported functions have the signatures of fmi2FunctionTypes.h.
-        let functions = unsafe { Functions::load(&library, &shown)? };
+        let functions = unsafe { functions::load(&library, &shown)? };
         // SAFETY: fmi2GetVersion takes no argument and returns a static string.
         let version = unsafe { (functions.fmi2GetVersion)() };
         let version = if version.is_null() {

@@ -1,11 +1,14 @@
-//! Writes the committed seed corpora: `fuzz/seeds/deserialize/` (real
-//! serialized states of every model in several phases, as they are and as
-//! framed payloads) and `fuzz/seeds/fmi_calls/` (typical call sequences for
-//! every model). Run by scripts/fuzz.sh when the folders are missing:
-//! `cargo run --release --bin make_seeds` in fuzz/.
+//! Writes the committed seed corpora of the fuzz targets:
+//! `fuzz/seeds/deserialize/` (real serialized states of every model in several
+//! phases) and `fuzz/seeds/fmi_calls/` (typical call sequences for every
+//! model). A plain program, never built with fuzzing instrumentation;
+//! `scripts/fuzz.sh` runs it when the folders are missing:
+//!
+//!     cargo run --release -p fmi2-testkit --example make_seeds
 
 use std::path::Path;
 
+use fmi2_testkit::fuzzing;
 use fmu_interface::{CourseControllerFmu, HeadingReferenceFmu, MarinerShipFmu, NomotoShipFmu};
 
 fn write(dir: &Path, name: &str, data: &[u8]) {
@@ -13,16 +16,17 @@ fn write(dir: &Path, name: &str, data: &[u8]) {
 }
 
 fn main() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("seeds");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds");
     let (states, calls) = (root.join("deserialize"), root.join("fmi_calls"));
     for d in [&states, &calls] {
         std::fs::create_dir_all(d).unwrap();
     }
+    // The order is the fuzz targets' model byte (`model % 4`).
     let per_model = [
-        ("ship", fmi2::fuzzing::sample_states::<NomotoShipFmu>()),
-        ("controller", fmi2::fuzzing::sample_states::<CourseControllerFmu>()),
-        ("reference", fmi2::fuzzing::sample_states::<HeadingReferenceFmu>()),
-        ("mariner", fmi2::fuzzing::sample_states::<MarinerShipFmu>()),
+        ("ship", fuzzing::sample_states::<NomotoShipFmu>()),
+        ("controller", fuzzing::sample_states::<CourseControllerFmu>()),
+        ("reference", fuzzing::sample_states::<HeadingReferenceFmu>()),
+        ("mariner", fuzzing::sample_states::<MarinerShipFmu>()),
     ];
     for (m, (name, blobs)) in per_model.iter().enumerate() {
         for (i, blob) in blobs.iter().enumerate() {
@@ -32,8 +36,8 @@ fn main() {
             write(&states, &format!("{name}-{i}"), &raw);
         }
     }
-    for (i, seq) in fmi2::fuzzing::sample_call_sequences().iter().enumerate() {
-        for (m, name) in ["ship", "controller", "reference", "mariner"].iter().enumerate() {
+    for (i, seq) in fuzzing::sample_call_sequences().iter().enumerate() {
+        for (m, (name, _)) in per_model.iter().enumerate() {
             let mut data = vec![m as u8];
             data.extend_from_slice(seq);
             write(&calls, &format!("{name}-{i}"), &data);

@@ -1,8 +1,8 @@
-//! Fuzzing entry points (feature `fuzzing`): safe functions that interpret
-//! arbitrary bytes as FMI calls on the export layer of a [`Model`], in-process
-//! through the same generic functions the `extern "C"` symbols of
-//! [`export_fmu!`](crate::export_fmu) call. The cargo-fuzz targets in `fuzz/`
-//! are one line each, e.g. `fmi2::fuzzing::calls::<NomotoShipFmu>(data)`.
+//! Fuzzing entry points: safe functions that interpret arbitrary bytes as FMI
+//! calls on the export layer of a [`Model`], in-process through the same
+//! generic functions the `extern "C"` symbols of
+//! [`export_fmu!`](fmi2::export_fmu) call. The cargo-fuzz targets in `fuzz/`
+//! are one line each, e.g. `fmi2_testkit::fuzzing::calls::<NomotoShipFmu>(data)`.
 //!
 //! Arguments are whatever the bytes say, within what the C contract lets a
 //! caller pass: values, value references, sizes, step sizes, communication
@@ -21,12 +21,12 @@
 
 use std::ffi::{CStr, CString, c_int};
 use std::marker::PhantomData;
-use std::ptr::{self, NonNull};
+use std::ptr;
 
-use crate::export::{self as x, Peek, Phase};
-use crate::import::logger::Env;
-use crate::model::{BaseType, Model};
-use crate::types::*;
+use fmi2::export::{self as x, Inspection, Phase};
+use fmi2::import::CallbackEnv;
+use fmi2::model::{BaseType, Model};
+use fmi2::types::*;
 
 /// Most calls one input makes (keeps every input fast).
 const MAX_CALLS: usize = 256;
@@ -172,7 +172,7 @@ enum Guid {
 /// One instance of `M` under test, its logger environment, and the pointers
 /// the harness may pass back.
 struct Harness<M: Model> {
-    env: NonNull<Env>,
+    env: CallbackEnv,
     c: fmi2Component,
     guid: CString,
     states: Vec<fmi2FMUstate>,
@@ -188,7 +188,7 @@ impl<M: Model> Harness<M> {
     fn new(logging_on: bool) -> Self {
         let guid = CString::new(M::INFO.guid()).unwrap_or_default();
         let mut h = Harness {
-            env: Env::new_raw(c"fuzz".into()),
+            env: CallbackEnv::new("fuzz"),
             c: ptr::null_mut(),
             guid,
             states: Vec::new(),
@@ -209,9 +209,8 @@ impl<M: Model> Harness<M> {
         h
     }
 
-    fn env(&self) -> &Env {
-        // SAFETY: `env` lives from `new` until `drop`, and only `&` references exist.
-        unsafe { self.env.as_ref() }
+    fn env(&self) -> &CallbackEnv {
+        &self.env
     }
 
     /// `fmi2Instantiate` with the given arguments (`callbacks`: 0 = NULL, 1 =
@@ -225,7 +224,7 @@ impl<M: Model> Harness<M> {
         callbacks: u8,
         logging_on: bool,
     ) -> fmi2Component {
-        let mut cb = self.env().callbacks;
+        let mut cb = self.env().callbacks();
         if callbacks == 2 {
             cb.logger = None;
         }
@@ -250,9 +249,9 @@ impl<M: Model> Harness<M> {
         }
     }
 
-    fn peek(&self) -> Peek {
+    fn peek(&self) -> Inspection {
         // SAFETY: `c` is the live component made by `instantiate::<M>`.
-        unsafe { x::peek::<M>(self.c) }
+        unsafe { x::inspect::<M>(self.c) }
     }
 
     /// Runs one call on the instance and checks the layer's promises.
@@ -350,7 +349,7 @@ impl<M: Model> Harness<M> {
             st,
             fmi2Status::fmi2OK,
             "a state this FMU serialized was refused: {:?}",
-            x::state_problem::<M>(&buf)
+            x::check_serialized::<M>(&buf)
         );
         let mut again = 0usize;
         // SAFETY: live component; `back` is a live state of it; `again` is valid.
@@ -655,17 +654,17 @@ impl<M: Model> Harness<M> {
                     3 => bytes.truncate(b.u32() as usize % (bytes.len() + 1)),
                     4 => {
                         // A payload edit with a correct frame, to reach the decoder.
-                        let mut payload = x::state_payload(&bytes).map(<[u8]>::to_vec).unwrap_or_default();
+                        let mut payload = x::framing::payload(&bytes).map(<[u8]>::to_vec).unwrap_or_default();
                         let at = b.u32() as usize;
                         if !payload.is_empty() {
                             let len = payload.len();
                             payload[at % len] = b.u8();
                         }
-                        bytes = x::frame_state(&guid_str(&self.guid), &payload);
+                        bytes = x::framing::frame(&guid_str(&self.guid), &payload);
                     }
                     5 => {
                         let len = b.u8() as usize;
-                        bytes = x::frame_state(&guid_str(&self.guid), b.take(len));
+                        bytes = x::framing::frame(&guid_str(&self.guid), b.take(len));
                     }
                     _ => {
                         let len = b.u8() as usize;
@@ -709,8 +708,7 @@ impl<M: Model> Harness<M> {
                 let kind = if which & 0x80 != 0 { b.u32() as c_int } else { (which & 3) as c_int };
                 let null = which & 0x40 != 0;
                 self.checked("fmi2Get*Status", |_, c| {
-                    let (mut st, mut r, mut i, mut s): (fmi2Status, f64, i32, fmi2String) =
-                        (fmi2Status::fmi2OK, 0.0, 0, ptr::null());
+                    let (mut st, mut r, mut i, mut s): (fmi2StatusC, f64, i32, fmi2String) = (0, 0.0, 0, ptr::null());
                     // SAFETY: live component; each out-pointer is NULL or valid.
                     unsafe {
                         match (which >> 3) % 5 {
@@ -793,11 +791,10 @@ impl<M: Model> Harness<M> {
 impl<M: Model> Drop for Harness<M> {
     fn drop(&mut self) {
         if !self.c.is_null() {
-            // SAFETY: the component is live and freed once, with all its states.
+            // SAFETY: the component is live and freed once, with all its states;
+            // `env` (a field) is dropped only after this.
             unsafe { x::free_instance::<M>(self.c) };
         }
-        // SAFETY: the instance is freed, so the layer no longer uses `env`.
-        unsafe { Env::free(self.env) };
     }
 }
 
@@ -845,7 +842,7 @@ pub fn deserialize<M: Model>(data: &[u8]) {
     assert_eq!(unsafe { x::get_fmu_state::<M>(c, &mut saved) }, fmi2Status::fmi2OK);
     let framed;
     let bytes = if flags & 4 != 0 {
-        framed = x::frame_state(&guid_str(&h.guid), rest);
+        framed = x::framing::frame(&guid_str(&h.guid), rest);
         &framed[..]
     } else {
         rest

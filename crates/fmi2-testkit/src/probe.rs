@@ -1,16 +1,14 @@
 //! Deliberate misuse of an FMU's C ABI, for robustness tests: each function makes
 //! calls a well-behaved importer never makes (NULL pointers, foreign states, a
 //! wrong GUID, Model Exchange) and reports the raw status and what the FMU
-//! logged. Keeping them here keeps every `unsafe` of the project in this crate.
-//! Not for normal use.
+//! logged. For tests only.
 
 use std::ffi::{CString, c_int};
 use std::ptr;
 
-use super::functions::RawStatus;
-use super::logger::Env;
-use super::{Fmu, FmuState, Instance};
-use crate::types::*;
+use fmi2::import::functions::RawStatus;
+use fmi2::import::{CallbackEnv, Fmu, FmuState, Instance};
+use fmi2::types::*;
 
 /// The result of `fmi2Instantiate` with overridden arguments.
 #[derive(Clone, Debug)]
@@ -102,10 +100,8 @@ impl Default for InstantiateArgs<'_> {
 /// returned, checks that it works (`fmi2SetupExperiment`, `fmi2SetReal` of
 /// nothing) and frees it.
 pub fn instantiate_with(fmu: &Fmu, args: &InstantiateArgs) -> InstantiateOutcome {
-    let env = Env::new_raw(CString::new(args.name.unwrap_or("probe")).unwrap_or_default());
-    // SAFETY: `env` is live until freed below; only shared references exist.
-    let env_ref = unsafe { env.as_ref() };
-    let mut callbacks = env_ref.callbacks;
+    let env = CallbackEnv::new(args.name.unwrap_or("probe"));
+    let mut callbacks = env.callbacks();
     if args.callbacks == Callbacks::NoLogger {
         callbacks.logger = None;
     }
@@ -113,25 +109,22 @@ pub fn instantiate_with(fmu: &Fmu, args: &InstantiateArgs) -> InstantiateOutcome
         Guid::Given(g) => Some(CString::new(g).unwrap_or_default()),
         _ => None,
     };
+    let own_guid = CString::new(fmu.model_description().guid.as_str()).unwrap_or_default();
     let guid_ptr = match args.guid {
-        Guid::Own => fmu.inner.guid_c.as_ptr(),
+        Guid::Own => own_guid.as_ptr(),
         Guid::Given(_) => guid_c.as_ref().map_or(ptr::null(), |g| g.as_ptr()),
         Guid::Null => ptr::null(),
     };
-    let res_c = args.resources.map(|r| CString::new(r).unwrap_or_default());
-    let res_ptr = if args.null_resources {
-        ptr::null()
-    } else {
-        res_c.as_ref().map_or(fmu.inner.resource_uri_c.as_ptr(), |r| r.as_ptr())
-    };
-    let name_ptr = if args.name.is_some() { env_ref.instance_name.as_ptr() } else { ptr::null() };
+    let res_c = CString::new(args.resources.unwrap_or(fmu.resource_uri())).unwrap_or_default();
+    let res_ptr = if args.null_resources { ptr::null() } else { res_c.as_ptr() };
+    let name_ptr = if args.name.is_some() { env.instance_name().as_ptr() } else { ptr::null() };
     let cb: *const fmi2CallbackFunctions = if args.callbacks == Callbacks::Null { ptr::null() } else { &callbacks };
     // SAFETY: every pointer is NULL (deliberately) or a live NUL-terminated string
     // or callbacks struct; the FMU under test must cope with the NULLs. The
     // callbacks struct may be copied but is not needed after the call by a CS FMU
     // that does not use memory callbacks; it outlives the component anyway.
     let c = unsafe {
-        (fmu.inner.functions.fmi2Instantiate)(
+        (fmu.functions().fmi2Instantiate)(
             name_ptr,
             args.fmu_type,
             guid_ptr,
@@ -141,9 +134,9 @@ pub fn instantiate_with(fmu: &Fmu, args: &InstantiateArgs) -> InstantiateOutcome
             if args.logging_on { FMI2_TRUE } else { FMI2_FALSE },
         )
     };
-    let mut messages = env_ref.texts_since(0);
+    let mut messages = env.texts_since(0);
     if !c.is_null() {
-        let f = &fmu.inner.functions;
+        let f = fmu.functions();
         // SAFETY: `c` was just returned by fmi2Instantiate; the calls take plain
         // values and an empty array; it is freed once.
         unsafe {
@@ -155,8 +148,8 @@ pub fn instantiate_with(fmu: &Fmu, args: &InstantiateArgs) -> InstantiateOutcome
             (f.fmi2FreeInstance)(c);
         }
     }
-    // SAFETY: the component (if any) is freed, so the FMU no longer uses `env`.
-    unsafe { Env::free(env) };
+    // The component (if any) is freed, so the FMU no longer uses `env`.
+    drop(env);
     InstantiateOutcome { created: !c.is_null(), messages }
 }
 
@@ -182,7 +175,7 @@ pub fn foreign_component(fmu: &Fmu, other: &Instance) -> Vec<(&'static str, RawS
 /// # Safety
 /// `c` is NULL or a live component of some FMU.
 unsafe fn with_component(fmu: &Fmu, c: fmi2Component) -> Vec<(&'static str, RawStatus)> {
-    let f = &fmu.inner.functions;
+    let f = fmu.functions();
     let vr = [0u32];
     let mut real = [0.0f64];
     let mut int = [0 as fmi2Integer];
@@ -472,4 +465,67 @@ pub fn stale_state(inst: &mut Instance, state: FmuState) -> [RawStatus; 3] {
     // SAFETY: the component is live; `stale` was freed by the FMU, which must
     // recognise it as no longer its own without dereferencing it.
     unsafe { [freed, (f.fmi2SetFMUstate)(c, stale), (f.fmi2FreeFMUstate)(c, &mut p)] }
+}
+
+/// What [`free_twice`] saw.
+#[derive(Clone, Debug)]
+pub struct FreeTwice {
+    /// What the FMU logged during the second `fmi2FreeInstance`.
+    pub messages: Vec<String>,
+    /// Whether the instance made between the two frees (which a plain
+    /// allocator would place at the freed address) still works afterwards.
+    pub survivor_works: bool,
+}
+
+/// The double free of FMI 2.0 §2.1.5's undefined behaviour, as a master with a
+/// stale pointer makes it: instantiate A, free A, instantiate B, free A again,
+/// then use and free B. Only for FMUs whose `fmi2FreeInstance` recognises a
+/// stale pointer without reading it (those of this project's export layer);
+/// any other FMU may crash, which is what the battery's child processes are for.
+pub fn free_twice(fmu: &Fmu) -> FreeTwice {
+    let env = CallbackEnv::new("free-twice");
+    let callbacks = env.callbacks();
+    let guid = CString::new(fmu.model_description().guid.as_str()).unwrap_or_default();
+    let resources = CString::new(fmu.resource_uri()).unwrap_or_default();
+    let f = fmu.functions();
+    // SAFETY: every pointer is a live NUL-terminated string or the callbacks
+    // struct, which `env` keeps alive beyond both instances.
+    let make = || unsafe {
+        (f.fmi2Instantiate)(
+            env.instance_name().as_ptr(),
+            fmi2Type::fmi2CoSimulation as c_int,
+            guid.as_ptr(),
+            resources.as_ptr(),
+            &callbacks,
+            FMI2_FALSE,
+            FMI2_FALSE,
+        )
+    };
+    let a = make();
+    if a.is_null() {
+        return FreeTwice { messages: vec!["fmi2Instantiate failed".into()], survivor_works: false };
+    }
+    // SAFETY: `a` is live and freed once here.
+    unsafe { (f.fmi2FreeInstance)(a) };
+    let b = make();
+    let mark = env.mark();
+    // SAFETY: the deliberate misuse under test: `a` is stale; the FMU must
+    // recognise it without reading its memory (see the function's contract).
+    unsafe { (f.fmi2FreeInstance)(a) };
+    let messages = env.texts_since(mark);
+    let survivor_works = !b.is_null() && {
+        // SAFETY: `b` is live (if the FMU did not free it in place of `a`, which
+        // is what is checked); plain values; freed once.
+        unsafe {
+            let ok = (f.fmi2SetupExperiment)(b, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0) == 0
+                && (f.fmi2EnterInitializationMode)(b) == 0
+                && (f.fmi2ExitInitializationMode)(b) == 0
+                && (f.fmi2DoStep)(b, 0.0, 0.01, FMI2_TRUE) == 0;
+            (f.fmi2FreeInstance)(b);
+            ok
+        }
+    };
+    // Both instances are freed; `env` may go.
+    drop(env);
+    FreeTwice { messages, survivor_works }
 }

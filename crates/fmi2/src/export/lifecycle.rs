@@ -1,0 +1,102 @@
+//! The lifecycle functions of FMI 2.0 §4.2.4 between instantiation and
+//! stepping: `fmi2SetupExperiment`, `fmi2EnterInitializationMode`,
+//! `fmi2ExitInitializationMode`, `fmi2Terminate` and `fmi2Reset`.
+
+use super::instance::{Instance, call};
+use super::phase::{ANY_BUT_FATAL, INIT, INSTANTIATED, Phase, STEP};
+use crate::model::Model;
+use crate::types::*;
+
+/// `fmi2SetupExperiment`.
+///
+/// # Safety
+/// See [`call`].
+pub unsafe fn setup_experiment<M: Model>(
+    c: fmi2Component,
+    _tolerance_defined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    let body = |this: &mut Instance<M>| {
+        this.trace(|| format!("fmi2SetupExperiment(startTime={start_time}, stopTime={stop_time})"));
+        if !start_time.is_finite() {
+            return Err(format!("startTime {start_time} is not finite"));
+        }
+        let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
+        if let Some(s) = stop
+            && (!s.is_finite() || s < start_time)
+        {
+            return Err(format!("stopTime {s} is not a finite time after startTime {start_time}"));
+        }
+        this.start_time = start_time;
+        this.stop_time = stop;
+        this.time = start_time;
+        Ok(fmi2Status::fmi2OK)
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, "fmi2SetupExperiment", INSTANTIATED, body) }
+}
+
+/// `fmi2EnterInitializationMode`.
+///
+/// # Safety
+/// See [`call`].
+pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    let body = |this: &mut Instance<M>| {
+        this.trace(|| "fmi2EnterInitializationMode".into());
+        this.time = this.start_time;
+        this.phase = Phase::InitializationMode;
+        Ok(fmi2Status::fmi2OK)
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, "fmi2EnterInitializationMode", INSTANTIATED, body) }
+}
+
+/// `fmi2ExitInitializationMode`.
+///
+/// # Safety
+/// See [`call`].
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    let body = |this: &mut Instance<M>| {
+        this.trace(|| "fmi2ExitInitializationMode".into());
+        this.model.exit_initialization(this.start_time)?;
+        this.phase = Phase::StepComplete;
+        Ok(fmi2Status::fmi2OK)
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, "fmi2ExitInitializationMode", INIT, body) }
+}
+
+/// `fmi2Terminate`.
+///
+/// # Safety
+/// See [`call`].
+pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+    let body = |this: &mut Instance<M>| {
+        this.trace(|| "fmi2Terminate".into());
+        this.phase = Phase::Terminated;
+        Ok(fmi2Status::fmi2OK)
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, "fmi2Terminate", STEP, body) }
+}
+
+/// `fmi2Reset`.
+///
+/// # Safety
+/// See [`call`].
+pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+    let body = |this: &mut Instance<M>| {
+        this.trace(|| "fmi2Reset".into());
+        this.model = M::instantiate();
+        this.phase = Phase::Instantiated;
+        this.time = 0.0;
+        this.start_time = 0.0;
+        this.stop_time = None;
+        Ok(fmi2Status::fmi2OK)
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, "fmi2Reset", ANY_BUT_FATAL, body) }
+}

@@ -1,0 +1,106 @@
+//! The lifecycle states of an instance (FMI 2.0 §4.2.4) and the sets of states
+//! in which each function may be called, as bit masks so that the check on
+//! every call is one AND.
+
+use serde::{Deserialize, Serialize};
+
+/// Lifecycle states of an instance (FMI 2.0 §4.2.4). Steps are synchronous, so
+/// `stepInProgress`, `stepFailed` and `stepCanceled` never occur.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Phase {
+    /// After fmi2Instantiate or fmi2Reset.
+    Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    InitializationMode,
+    /// Ready for fmi2DoStep (`stepComplete`).
+    StepComplete,
+    /// After fmi2Terminate.
+    Terminated,
+    /// After a call returned fmi2Error.
+    Error,
+    /// After a panic: only fmi2FreeInstance is allowed.
+    Fatal,
+}
+
+impl Phase {
+    /// The bit of this phase in the masks below.
+    pub(crate) fn bit(self) -> u8 {
+        match self {
+            Phase::Instantiated => INSTANTIATED,
+            Phase::InitializationMode => INIT,
+            Phase::StepComplete => STEP,
+            Phase::Terminated => TERMINATED,
+            Phase::Error => ERROR,
+            Phase::Fatal => FATAL,
+        }
+    }
+
+    /// The name used in messages, as the standard's state chart spells it.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Phase::Instantiated => "instantiated",
+            Phase::InitializationMode => "initialization mode",
+            Phase::StepComplete => "step complete",
+            Phase::Terminated => "terminated",
+            Phase::Error => "error",
+            Phase::Fatal => "fatal",
+        }
+    }
+}
+
+pub(crate) const INSTANTIATED: u8 = 1;
+pub(crate) const INIT: u8 = 2;
+pub(crate) const STEP: u8 = 4;
+pub(crate) const TERMINATED: u8 = 8;
+pub(crate) const ERROR: u8 = 16;
+pub(crate) const FATAL: u8 = 32;
+pub(crate) const ANY_BUT_FATAL: u8 = INSTANTIATED | INIT | STEP | TERMINATED | ERROR;
+pub(crate) const READABLE: u8 = INIT | STEP | TERMINATED | ERROR;
+pub(crate) const WRITABLE: u8 = INSTANTIATED | INIT | STEP;
+
+/// The names of the phases in `mask`, for "allowed in: …" messages.
+pub(crate) fn phase_names(mask: u8) -> String {
+    let all = [
+        (INSTANTIATED, "instantiated"),
+        (INIT, "initialization mode"),
+        (STEP, "step complete"),
+        (TERMINATED, "terminated"),
+        (ERROR, "error"),
+    ];
+    let names: Vec<&str> = all.iter().filter(|(b, _)| mask & b != 0).map(|(_, n)| *n).collect();
+    if names.is_empty() {
+        "none (this FMU never has an asynchronous step in progress)".into()
+    } else {
+        names.join(", ")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_phase_has_its_own_bit() {
+        let all = [
+            Phase::Instantiated,
+            Phase::InitializationMode,
+            Phase::StepComplete,
+            Phase::Terminated,
+            Phase::Error,
+            Phase::Fatal,
+        ];
+        let bits: u8 = all.iter().fold(0, |m, p| {
+            assert_eq!(m & p.bit(), 0, "{p:?} shares a bit");
+            m | p.bit()
+        });
+        assert_eq!(bits, 63);
+        assert_eq!(ANY_BUT_FATAL & FATAL, 0);
+    }
+
+    #[test]
+    fn names_of_masks() {
+        assert_eq!(phase_names(STEP | TERMINATED), "step complete, terminated");
+        assert!(phase_names(0).starts_with("none"));
+        assert_eq!(Phase::InitializationMode.name(), "initialization mode");
+    }
+}

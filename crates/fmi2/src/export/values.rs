@@ -1,0 +1,335 @@
+//! The typed get/set functions (`fmi2GetReal` … `fmi2SetString`): one generic
+//! code path for the three scalar types through [`Scalar`], with every check
+//! of a value (finite, within the declared range, the model's own domain) done
+//! for the whole call before anything is stored, so a refused call changes
+//! nothing.
+
+use super::args::{slice, slice_mut};
+use super::index::lookup;
+use super::instance::{Instance, call};
+use super::phase::{READABLE, WRITABLE};
+use crate::model::{BaseType, Causality, Kind, Model, Variable};
+use crate::types::*;
+
+/// The three scalar types of the get/set functions, so one code path serves all.
+pub(crate) trait Scalar: Copy {
+    const BASE: BaseType;
+    type Value: Copy + std::fmt::Display;
+    fn to_value(self) -> Self::Value;
+    fn from_value(v: Self::Value) -> Self;
+    fn check<M: Model>(m: &M, var: &Variable, v: Self::Value) -> Result<(), String>;
+    fn set<M: Model>(m: &mut M, vr: u32, v: Self::Value);
+    fn get<M: Model>(m: &mut M, vr: u32) -> Self::Value;
+    /// The value of the independent variable (only Real variables can be one).
+    fn independent(t: f64) -> Self::Value;
+}
+
+impl Scalar for fmi2Real {
+    const BASE: BaseType = BaseType::Real;
+    type Value = f64;
+    fn to_value(self) -> f64 {
+        self
+    }
+    fn from_value(v: f64) -> Self {
+        v
+    }
+    fn check<M: Model>(m: &M, var: &Variable, v: f64) -> Result<(), String> {
+        if !v.is_finite() {
+            return Err(format!("'{}' cannot be set to {v}: values must be finite", var.name));
+        }
+        if let Kind::Real { min, max, .. } = var.kind
+            && (min.is_some_and(|lo| v < lo) || max.is_some_and(|hi| v > hi))
+        {
+            return Err(format!(
+                "'{}' = {v} is outside its range [{}, {}]",
+                var.name,
+                min.map_or("-inf".into(), |x| x.to_string()),
+                max.map_or("inf".into(), |x| x.to_string())
+            ));
+        }
+        m.check_real(var.value_reference, v).map_err(|e| format!("'{}' = {v} refused: {e}", var.name))
+    }
+    fn set<M: Model>(m: &mut M, vr: u32, v: f64) {
+        m.set_real(vr, v)
+    }
+    fn get<M: Model>(m: &mut M, vr: u32) -> f64 {
+        m.get_real(vr)
+    }
+    fn independent(t: f64) -> f64 {
+        t
+    }
+}
+
+impl Scalar for fmi2Integer {
+    const BASE: BaseType = BaseType::Integer;
+    type Value = i32;
+    fn to_value(self) -> i32 {
+        self
+    }
+    fn from_value(v: i32) -> Self {
+        v
+    }
+    fn check<M: Model>(m: &M, var: &Variable, v: i32) -> Result<(), String> {
+        if let Kind::Integer { min, max, .. } = var.kind
+            && (min.is_some_and(|lo| v < lo) || max.is_some_and(|hi| v > hi))
+        {
+            return Err(format!(
+                "'{}' = {v} is outside its range [{}, {}]",
+                var.name,
+                min.unwrap_or(i32::MIN),
+                max.unwrap_or(i32::MAX)
+            ));
+        }
+        m.check_integer(var.value_reference, v).map_err(|e| format!("'{}' = {v} refused: {e}", var.name))
+    }
+    fn set<M: Model>(m: &mut M, vr: u32, v: i32) {
+        m.set_integer(vr, v)
+    }
+    fn get<M: Model>(m: &mut M, vr: u32) -> i32 {
+        m.get_integer(vr)
+    }
+    fn independent(_: f64) -> i32 {
+        0
+    }
+}
+
+/// fmi2Boolean is a C int; it is its own Scalar through this wrapper.
+#[derive(Clone, Copy)]
+#[repr(transparent)]
+struct CBool(fmi2Boolean);
+
+impl Scalar for CBool {
+    const BASE: BaseType = BaseType::Boolean;
+    type Value = bool;
+    fn to_value(self) -> bool {
+        self.0 != FMI2_FALSE
+    }
+    fn from_value(v: bool) -> Self {
+        CBool(if v { FMI2_TRUE } else { FMI2_FALSE })
+    }
+    fn check<M: Model>(_: &M, _: &Variable, _: bool) -> Result<(), String> {
+        Ok(())
+    }
+    fn set<M: Model>(m: &mut M, vr: u32, v: bool) {
+        m.set_boolean(vr, v)
+    }
+    fn get<M: Model>(m: &mut M, vr: u32) -> bool {
+        m.get_boolean(vr)
+    }
+    fn independent(_: f64) -> bool {
+        false
+    }
+}
+
+unsafe fn get_values<M: Model, S: Scalar>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut S,
+) -> fmi2Status {
+    let body = |this: &mut Instance<M>| {
+        this.trace(|| format!("{function}(nvr={nvr})"));
+        // SAFETY: the master passes arrays of nvr elements (or NULL, refused).
+        let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
+        // SAFETY: as above, for the output array.
+        let out = unsafe { slice_mut(value, nvr, "the value array")? };
+        for (r, o) in vrs.iter().zip(out.iter_mut()) {
+            let var = lookup::<M>(&this.index, S::BASE, *r)?;
+            *o = if var.causality == Causality::Independent {
+                S::from_value(S::independent(this.time))
+            } else {
+                S::from_value(S::get(&mut this.model, *r))
+            };
+        }
+        Ok(fmi2Status::fmi2OK)
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, function, READABLE, body) }
+}
+
+unsafe fn set_values<M: Model, S: Scalar>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const S,
+) -> fmi2Status {
+    let body = |this: &mut Instance<M>| {
+        // SAFETY: the master passes arrays of nvr elements (or NULL, refused).
+        let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
+        // SAFETY: as above, for the value array.
+        let vals = unsafe { slice(value, nvr, "the value array")? };
+        this.trace(|| {
+            let pairs: Vec<String> = vrs.iter().zip(vals).map(|(r, v)| format!("{r}={}", v.to_value())).collect();
+            format!("{function}({})", pairs.join(", "))
+        });
+        // Check everything before changing anything, so a refused call changes nothing.
+        for (r, v) in vrs.iter().zip(vals) {
+            let var = lookup::<M>(&this.index, S::BASE, *r)?;
+            this.index.may_set(S::BASE, *r, var, this.phase)?;
+            S::check(&this.model, var, v.to_value())?;
+        }
+        for (r, v) in vrs.iter().zip(vals) {
+            S::set(&mut this.model, *r, v.to_value());
+        }
+        Ok(fmi2Status::fmi2OK)
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, function, WRITABLE, body) }
+}
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// See [`call`]; arrays must hold `nvr` elements when non-NULL.
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { get_values::<M, fmi2Real>(c, "fmi2GetReal", vr, nvr, value) }
+}
+
+/// `fmi2GetInteger`.
+///
+/// # Safety
+/// See [`get_real`].
+pub unsafe fn get_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { get_values::<M, fmi2Integer>(c, "fmi2GetInteger", vr, nvr, value) }
+}
+
+/// `fmi2GetBoolean`.
+///
+/// # Safety
+/// See [`get_real`].
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded contract; CBool is repr(transparent) over fmi2Boolean.
+    unsafe { get_values::<M, CBool>(c, "fmi2GetBoolean", vr, nvr, value as *mut CBool) }
+}
+
+/// `fmi2GetString`: these models have no String variables.
+///
+/// # Safety
+/// See [`get_real`].
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    let body = |this: &mut Instance<M>| {
+        // SAFETY: arrays of nvr elements by contract.
+        let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
+        // SAFETY: as above.
+        unsafe { slice_mut(value, nvr, "the value array")? };
+        match vrs.first() {
+            Some(r) => Err(lookup::<M>(&this.index, BaseType::String, *r).err().unwrap_or_default()),
+            None => Ok(fmi2Status::fmi2OK),
+        }
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, "fmi2GetString", READABLE, body) }
+}
+
+/// `fmi2SetReal`.
+///
+/// # Safety
+/// See [`get_real`].
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { set_values::<M, fmi2Real>(c, "fmi2SetReal", vr, nvr, value) }
+}
+
+/// `fmi2SetInteger`.
+///
+/// # Safety
+/// See [`get_real`].
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { set_values::<M, fmi2Integer>(c, "fmi2SetInteger", vr, nvr, value) }
+}
+
+/// `fmi2SetBoolean`.
+///
+/// # Safety
+/// See [`get_real`].
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded contract; CBool is repr(transparent) over fmi2Boolean.
+    unsafe { set_values::<M, CBool>(c, "fmi2SetBoolean", vr, nvr, value as *const CBool) }
+}
+
+/// `fmi2SetString`: these models have no String variables.
+///
+/// # Safety
+/// See [`get_real`].
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    let body = |this: &mut Instance<M>| {
+        // SAFETY: arrays of nvr elements by contract.
+        let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
+        // SAFETY: as above.
+        unsafe { slice(value, nvr, "the value array")? };
+        match vrs.first() {
+            Some(r) => Err(lookup::<M>(&this.index, BaseType::String, *r).err().unwrap_or_default()),
+            None => Ok(fmi2Status::fmi2OK),
+        }
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, "fmi2SetString", WRITABLE, body) }
+}
+
+/// Checks every parameter and input of `model` as fmi2Set* would check it.
+pub(crate) fn settable_values<M: Model>(model: &M) -> Result<(), String> {
+    let mut m = model.clone();
+    for var in M::INFO.variables {
+        if !matches!(var.causality, Causality::Parameter | Causality::Input) {
+            continue;
+        }
+        let vr = var.value_reference;
+        match var.base_type() {
+            BaseType::Real => {
+                let v = m.get_real(vr);
+                fmi2Real::check(&m, var, v)?
+            }
+            BaseType::Integer => {
+                let v = m.get_integer(vr);
+                fmi2Integer::check(&m, var, v)?
+            }
+            BaseType::Boolean | BaseType::String => {}
+        }
+    }
+    Ok(())
+}
