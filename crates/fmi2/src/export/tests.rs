@@ -271,7 +271,8 @@ fn a_refusal_changes_nothing() {
     // Fixed parameters after initialization; a NULL array; a mistyped
     // variable; a bad step: each on a fresh stepping instance.
     let v = [1];
-    let stepping: [(&str, &dyn Fn(&Fixture) -> fmi2Status); 4] = [
+    type Refused<'a> = (&'a str, &'a dyn Fn(&Fixture) -> fmi2Status);
+    let stepping: [Refused; 4] = [
         ("fixed parameter", &|f| f.set_reals(&[test_model::GAIN], &[3.0])),
         // SAFETY: live component; NULL arrays with a count are what is refused.
         ("is NULL but 2 values were announced", &|f| unsafe { set_real::<Tiny>(f.c, ptr::null(), 2, ptr::null()) }),

@@ -158,7 +158,8 @@ mod tests {
 
     #[test]
     fn clear_errors() {
-        let cases: [(&str, fn(&str) -> Result<String, String>, &str); 12] = [
+        type Parser = fn(&str) -> Result<String, String>;
+        let cases: [(&str, Parser, &str); 12] = [
             ("http://host/r", unix, "is not a file: URI"),
             ("relative", unix, "is not a file: URI"),
             ("file:relative/x", unix, "is not an absolute path"),
