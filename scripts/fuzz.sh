@@ -37,8 +37,9 @@ fi
 sanitizer=${FUZZ_SANITIZER:-none}
 
 # Coverage (libFuzzer's "cov", edges reached) once the seeds are loaded, with
-# no sanitizer; measured values are about twice these floors.
-declare -A floor=([fmi_calls]=1500 [deserialize]=1000)
+# no sanitizer, on a fresh clone (seeds only): measured 1730 (fmi_calls) and
+# 1321 (deserialize); a harness that stops reaching the models falls far below.
+declare -A floor=([fmi_calls]=1200 [deserialize]=900)
 
 # cargo-fuzz passes -Z flags (sanitizer coverage); RUSTC_BOOTSTRAP lets the
 # stable toolchain of this project accept them, so no nightly is needed.
@@ -84,11 +85,11 @@ for t in "${targets[@]}"; do
         ok=0; echo "!! $t executed $loaded inputs while loading, fewer than its $seeds seeds"
       fi
       if [ "$cov" -lt "$min" ]; then
-        ok=0; echo "!! $t reaches only $cov coverage points from its seeds (floor $min): the harness no longer reaches the code"
+        ok=0; echo "!! $t reaches only $cov coverage points after loading its corpus (floor $min): the harness no longer reaches the code"
       fi
     fi
   fi
   [ $ok -eq 1 ] || status=1
-  echo "$t: ${runs:-?} executions in ${time:-?} s (${rate:-?} exec/s), coverage from the seeds ${inited#* } (floor $min), corpus $(find "fuzz/corpus/$t" -type f | wc -l) inputs"
+  echo "$t: ${runs:-?} executions in ${time:-?} s (${rate:-?} exec/s), coverage after loading the corpus ${inited#* } (floor $min), corpus $(find "fuzz/corpus/$t" -type f | wc -l) inputs"
 done
 exit $status
