@@ -4,7 +4,7 @@
 //!
 //! # How both sides are held to the standard
 //!
-//! One declaration per function, in [`fmi2_abi!`] below, generates
+//! One declaration per function, in the `fmi2_abi!` table below, generates
 //!
 //! 1. the Rust function-pointer type (e.g. [`DoStep`]);
 //! 2. the C prototype ([`SIGNATURES`]), spelled from the *same tokens* by a

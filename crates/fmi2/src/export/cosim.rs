@@ -19,7 +19,7 @@ pub(crate) fn time_tolerance(t: f64) -> f64 {
 /// `fmi2GetDirectionalDerivative`: not provided (providesDirectionalDerivative = false).
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
     let body = |_: &mut Instance<M>| {
         Err("directional derivatives are not provided (providesDirectionalDerivative = false)".into())
@@ -31,7 +31,7 @@ pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Stat
 /// `fmi2SetRealInputDerivatives`: inputs are held constant (canInterpolateInputs = false).
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component, nvr: usize) -> fmi2Status {
     let body = |_: &mut Instance<M>| match nvr {
         0 => Ok(fmi2Status::fmi2OK),
@@ -44,7 +44,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component, nvr: usize)
 /// `fmi2GetRealOutputDerivatives`: none (maxOutputDerivativeOrder = 0).
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component, nvr: usize) -> fmi2Status {
     let body = |_: &mut Instance<M>| match nvr {
         0 => Ok(fmi2Status::fmi2OK),
@@ -57,7 +57,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component, nvr: usize
 /// `fmi2DoStep`.
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| format!("fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
@@ -89,7 +89,7 @@ pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_
 /// `fmi2CancelStep`: steps are synchronous, so there is never one to cancel.
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe { call::<M>(c, "fmi2CancelStep", 0, |_| Ok(fmi2Status::fmi2OK)) }
@@ -99,7 +99,7 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 /// `fmi2Terminated` (Boolean) have an answer; other kinds return fmi2Discard.
 ///
 /// # Safety
-/// See [`call`]; `write` is called only with a checked non-NULL `value`.
+/// `c` must be NULL or a live component of this model (the standard's precondition); `write` is called only with a checked non-NULL `value`.
 pub unsafe fn get_status<M: Model, T>(
     c: fmi2Component,
     function: &'static str,

@@ -2,7 +2,7 @@
 //! through: [`call`] checks the component, the phase the function is allowed
 //! in, turns a refusal into `fmi2Error` with a logged message and a panic into
 //! `fmi2Fatal`. `fmi2Instantiate` and `fmi2FreeInstance` make and free
-//! instances (and keep the registry of live ones, see [`super::registry`]).
+//! instances (and keep the registry of live ones, see `registry.rs`).
 
 use std::ffi::{CString, c_int};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -22,7 +22,7 @@ use crate::types::*;
 pub struct Instance<M: Model> {
     /// First field, so a component of another model type is recognised; 0
     /// once freed (the memory of a freed instance stays allocated for a while,
-    /// see [`super::registry`]).
+    /// see `registry.rs`).
     pub(crate) tag: u64,
     pub(crate) model: M,
     pub(crate) phase: Phase,
@@ -247,7 +247,7 @@ pub(crate) const DOUBLE_FREE: &str = "fmi2FreeInstance: this instance was freed 
 (a second fmi2FreeInstance on the same component is undefined behaviour in FMI 2.0)";
 
 /// `fmi2FreeInstance`. A pointer that is not a live instance of this model is
-/// refused without being read (see [`super::registry`]); a second free of a
+/// refused without being read (see `registry.rs`); a second free of a
 /// recently freed instance is logged.
 ///
 /// # Safety

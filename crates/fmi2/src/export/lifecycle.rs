@@ -10,7 +10,7 @@ use crate::types::*;
 /// `fmi2SetupExperiment`.
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
     _tolerance_defined: fmi2Boolean,
@@ -42,7 +42,7 @@ pub unsafe fn setup_experiment<M: Model>(
 /// `fmi2EnterInitializationMode`.
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2EnterInitializationMode".into());
@@ -57,7 +57,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 /// `fmi2ExitInitializationMode`.
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2ExitInitializationMode".into());
@@ -72,7 +72,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 /// `fmi2Terminate`.
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2Terminate".into());
@@ -86,7 +86,7 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
 /// `fmi2Reset`.
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2Reset".into());

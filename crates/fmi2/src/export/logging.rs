@@ -103,7 +103,7 @@ impl<M: Model> Instance<M> {
 /// `fmi2SetDebugLogging`.
 ///
 /// # Safety
-/// See [`call`]; `categories` must hold `n` strings when non-NULL.
+/// `c` must be NULL or a live component of this model (the standard's precondition); `categories` must hold `n` strings when non-NULL.
 pub unsafe fn set_debug_logging<M: Model>(
     c: fmi2Component,
     logging_on: fmi2Boolean,

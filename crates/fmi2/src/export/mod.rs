@@ -15,7 +15,7 @@
 //! | file | concern |
 //! |---|---|
 //! | `phase.rs` | the lifecycle states and the masks of where each function is allowed |
-//! | `instance.rs` | the instance, the guard every call passes ([`call`](instance)), instantiate and free |
+//! | `instance.rs` | the instance, the guard every call passes (`call`), instantiate and free |
 //! | `registry.rs` | the live-instance registry that makes a second free harmless |
 //! | `logging.rs` | log categories, the logger call, `fmi2SetDebugLogging` |
 //! | `args.rs` | NULL checks of C arrays and strings |

@@ -68,7 +68,7 @@ impl<M: Model> Instance<M> {
 /// `fmi2GetFMUstate`.
 ///
 /// # Safety
-/// See [`call`]; `state` must be NULL or point to an fmi2FMUstate variable.
+/// `c` must be NULL or a live component of this model (the standard's precondition); `state` must be NULL or point to an fmi2FMUstate variable.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2GetFMUstate".into());
@@ -86,7 +86,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 /// `fmi2SetFMUstate`.
 ///
 /// # Safety
-/// See [`call`].
+/// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2SetFMUstate".into());
@@ -105,7 +105,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// `fmi2FreeFMUstate`.
 ///
 /// # Safety
-/// See [`call`]; `state` must be NULL or point to an fmi2FMUstate variable.
+/// `c` must be NULL or a live component of this model (the standard's precondition); `state` must be NULL or point to an fmi2FMUstate variable.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2FreeFMUstate".into());
@@ -176,7 +176,7 @@ pub fn check_serialized<M: Model>(bytes: &[u8]) -> Option<String> {
 /// `fmi2SerializedFMUstateSize`.
 ///
 /// # Safety
-/// See [`call`]; `size` must be NULL or writable.
+/// `c` must be NULL or a live component of this model (the standard's precondition); `size` must be NULL or writable.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -202,7 +202,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 /// `fmi2SerializeFMUstate`.
 ///
 /// # Safety
-/// See [`call`]; `out` must hold `size` writable bytes when non-NULL.
+/// `c` must be NULL or a live component of this model (the standard's precondition); `out` must hold `size` writable bytes when non-NULL.
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -230,7 +230,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 /// `fmi2DeSerializeFMUstate`.
 ///
 /// # Safety
-/// See [`call`]; `data` must hold `size` bytes when non-NULL and `state` must be
+/// `c` must be NULL or a live component of this model (the standard's precondition); `data` must hold `size` bytes when non-NULL and `state` must be
 /// NULL or point to an fmi2FMUstate variable.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi2Component,

@@ -182,7 +182,7 @@ unsafe fn set_values<M: Model, S: Scalar>(
 /// `fmi2GetReal`.
 ///
 /// # Safety
-/// See [`call`]; arrays must hold `nvr` elements when non-NULL.
+/// `c` must be NULL or a live component of this model (the standard's precondition); arrays must hold `nvr` elements when non-NULL.
 pub unsafe fn get_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -196,7 +196,7 @@ pub unsafe fn get_real<M: Model>(
 /// `fmi2GetInteger`.
 ///
 /// # Safety
-/// See [`get_real`].
+/// As for `get_real`.
 pub unsafe fn get_integer<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -210,7 +210,7 @@ pub unsafe fn get_integer<M: Model>(
 /// `fmi2GetBoolean`.
 ///
 /// # Safety
-/// See [`get_real`].
+/// As for `get_real`.
 pub unsafe fn get_boolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -224,7 +224,7 @@ pub unsafe fn get_boolean<M: Model>(
 /// `fmi2GetString`: these models have no String variables.
 ///
 /// # Safety
-/// See [`get_real`].
+/// As for `get_real`.
 pub unsafe fn get_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -248,7 +248,7 @@ pub unsafe fn get_string<M: Model>(
 /// `fmi2SetReal`.
 ///
 /// # Safety
-/// See [`get_real`].
+/// As for `get_real`.
 pub unsafe fn set_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -262,7 +262,7 @@ pub unsafe fn set_real<M: Model>(
 /// `fmi2SetInteger`.
 ///
 /// # Safety
-/// See [`get_real`].
+/// As for `get_real`.
 pub unsafe fn set_integer<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -276,7 +276,7 @@ pub unsafe fn set_integer<M: Model>(
 /// `fmi2SetBoolean`.
 ///
 /// # Safety
-/// See [`get_real`].
+/// As for `get_real`.
 pub unsafe fn set_boolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -290,7 +290,7 @@ pub unsafe fn set_boolean<M: Model>(
 /// `fmi2SetString`: these models have no String variables.
 ///
 /// # Safety
-/// See [`get_real`].
+/// As for `get_real`.
 pub unsafe fn set_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
