@@ -253,11 +253,16 @@ pub(crate) const DOUBLE_FREE: &str = "fmi2FreeInstance: this instance was freed 
 /// # Safety
 /// `c` must be NULL or a component of this FMU; it is invalid afterwards.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    if c.is_null() || !registry::claim(c as usize, tag_of::<M>(), DOUBLE_FREE) {
+    if c.is_null() {
         return;
     }
-    let inst = c as *mut Instance<M>;
+    // Everything inside catch_unwind: no panic (not even one in a model's Drop
+    // when an evicted instance is released) may unwind into the caller.
     let _ = catch_unwind(AssertUnwindSafe(|| {
+        if !registry::claim(c as usize, tag_of::<M>(), DOUBLE_FREE) {
+            return;
+        }
+        let inst = c as *mut Instance<M>;
         // SAFETY: the registry confirmed a live Instance<M> and unregistered it,
         // so this is its only free; the standard forbids concurrent calls on it.
         let this = unsafe { &mut *inst };
@@ -268,10 +273,10 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
             drop(unsafe { Box::from_raw(s) });
         }
         this.states = Vec::new();
+        // SAFETY: the allocation came from Box::into_raw in `instantiate` and is
+        // now owned by the quarantine alone, which releases it once.
+        unsafe { registry::hold(inst as usize, tag_of::<M>(), release::<M>, report::<M>) };
     }));
-    // SAFETY: the allocation came from Box::into_raw in `instantiate` and is
-    // now owned by the quarantine alone, which releases it once.
-    unsafe { registry::hold(inst as usize, tag_of::<M>(), release::<M>, report::<M>) };
 }
 
 /// What a refused call must leave unchanged, as seen from inside an instance:
