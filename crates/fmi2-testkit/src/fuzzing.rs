@@ -474,6 +474,7 @@ impl<M: Model> Harness<M> {
         // SAFETY: the component is live and freed once; every state it handed
         // out is freed with it (the pointers kept here are stale from now on).
         unsafe { x::free_instance::<M>(self.c) };
+        let old = self.c;
         self.c = ptr::null_mut();
         let len = b.u8() as usize % 8;
         let raw_name: Vec<u8> = b.take(len).iter().copied().filter(|&c| c != 0).collect();
@@ -522,6 +523,17 @@ impl<M: Model> Harness<M> {
         } else {
             c
         };
+        if flags & 0x80 != 0 {
+            // A master's stale pointer: the old component freed again once a
+            // new instance exists. It must be refused and leave the new one be.
+            let before = self.peek();
+            // SAFETY: undefined behaviour in FMI 2.0 in general; this layer
+            // recognises the just-freed instance (it is quarantined) without
+            // reading freed memory, which is what is checked.
+            unsafe { x::free_instance::<M>(old) };
+            assert_ne!(old, self.c, "a new instance got the address of a just-freed one");
+            assert!(self.peek() == before, "a second free of an old component changed the new instance");
+        }
     }
 
     /// Calls with a NULL or fake component: refused, nothing touched.
