@@ -1,17 +1,21 @@
 //! Bytes as a sequence of FMI calls with arguments against one instance; the
-//! first byte chooses the model (NomotoShip, CourseController,
-//! HeadingReference, MarinerShip). See `fmi2_testkit::fuzzing::calls` for the checks.
+//! first byte chooses the model of the registry (`fmu_interface::all()`,
+//! every FMU of the project). See `fmi2_testkit::fuzzing::calls` for the checks.
 #![no_main]
 
-use fmu_interface::{CourseControllerFmu, HeadingReferenceFmu, MarinerShipFmu, NomotoShipFmu};
+use fmu_interface::ModelVisitor;
 use libfuzzer_sys::fuzz_target;
+
+struct Calls<'a>(&'a [u8]);
+
+impl ModelVisitor for Calls<'_> {
+    type Output = ();
+    fn visit<M: fmi2::Model>(self) {
+        fmi2_testkit::fuzzing::calls::<M>(self.0)
+    }
+}
 
 fuzz_target!(|data: &[u8]| {
     let Some((&model, rest)) = data.split_first() else { return };
-    match model % 4 {
-        0 => fmi2_testkit::fuzzing::calls::<NomotoShipFmu>(rest),
-        1 => fmi2_testkit::fuzzing::calls::<CourseControllerFmu>(rest),
-        2 => fmi2_testkit::fuzzing::calls::<HeadingReferenceFmu>(rest),
-        _ => fmi2_testkit::fuzzing::calls::<MarinerShipFmu>(rest),
-    }
+    fmu_interface::visit(model as usize % fmu_interface::all().len(), Calls(rest));
 });

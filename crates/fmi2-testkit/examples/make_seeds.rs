@@ -9,10 +9,19 @@
 use std::path::Path;
 
 use fmi2_testkit::fuzzing;
-use fmu_interface::{CourseControllerFmu, HeadingReferenceFmu, MarinerShipFmu, NomotoShipFmu};
+use fmu_interface::ModelVisitor;
 
 fn write(dir: &Path, name: &str, data: &[u8]) {
     std::fs::write(dir.join(name), data).unwrap_or_else(|e| panic!("{}: {e}", dir.join(name).display()));
+}
+
+/// The sample states of one model type.
+struct SampleStates;
+impl ModelVisitor for SampleStates {
+    type Output = Vec<Vec<u8>>;
+    fn visit<M: fmi2::Model>(self) -> Vec<Vec<u8>> {
+        fuzzing::sample_states::<M>()
+    }
 }
 
 fn main() {
@@ -21,13 +30,15 @@ fn main() {
     for d in [&states, &calls] {
         std::fs::create_dir_all(d).unwrap();
     }
-    // The order is the fuzz targets' model byte (`model % 4`).
-    let per_model = [
-        ("ship", fuzzing::sample_states::<NomotoShipFmu>()),
-        ("controller", fuzzing::sample_states::<CourseControllerFmu>()),
-        ("reference", fuzzing::sample_states::<HeadingReferenceFmu>()),
-        ("mariner", fuzzing::sample_states::<MarinerShipFmu>()),
-    ];
+    // The order is the fuzz targets' model byte: the registry's.
+    let per_model: Vec<(String, Vec<Vec<u8>>)> = fmu_interface::all()
+        .iter()
+        .enumerate()
+        .map(|(i, info)| {
+            let states = fmu_interface::visit(i, SampleStates).expect("an index of the registry");
+            (fmu_interface::package_name(info.model_identifier), states)
+        })
+        .collect();
     for (m, (name, blobs)) in per_model.iter().enumerate() {
         for (i, blob) in blobs.iter().enumerate() {
             // As they are, into an instance that is stepping (flags 2).
