@@ -627,8 +627,19 @@ pub fn resource_path(uri: &str) -> Result<std::path::PathBuf, String> {
             i += 1;
         }
     }
-    use std::os::unix::ffi::OsStringExt;
-    Ok(std::path::PathBuf::from(std::ffi::OsString::from_vec(out)))
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStringExt;
+        Ok(std::path::PathBuf::from(std::ffi::OsString::from_vec(out)))
+    }
+    // Stopgap until the Windows-capable version: `file:///C:/dir` is `C:/dir`.
+    #[cfg(not(unix))]
+    {
+        let s = String::from_utf8(out).map_err(|_| format!("resource location '{uri}' is not UTF-8"))?;
+        let b = s.as_bytes();
+        let drive = b.len() >= 3 && b[1].is_ascii_alphabetic() && b[2] == b':';
+        Ok(std::path::PathBuf::from(if drive { &s[1..] } else { s.as_str() }))
+    }
 }
 
 /// Reads a C string argument that must not be NULL.
