@@ -1,19 +1,26 @@
 //! Builds the FMU cdylibs with a nested `cargo build --release` and packages each
 //! as `target/fmu/<Model>.fmu` (modelDescription.xml generated from the model's
-//! variable table, the release binary, documentation/index.html).
+//! variable table, one binary per platform — `binaries/linux64/<id>.so` and,
+//! when the mingw-w64 cross toolchain is installed, `binaries/win64/<id>.dll` —
+//! and documentation/index.html).
 //!
 //! A build script runs before its own crate compiles, so the cdylibs are built by
 //! a second cargo with its own target dir (sharing the outer one deadlocks on its
-//! lock). Set `HELMSMAN_SKIP_FMU_BUILD=1` to skip this (e.g. for rust-analyzer).
+//! lock). Set `HELMSMAN_SKIP_FMU_BUILD=1` to skip this (e.g. for rust-analyzer),
+//! `HELMSMAN_SKIP_WIN64=1` to build linux64 only. How the binaries are built and
+//! zipped (reproducibly) is in build/package.rs.
 
 use std::env;
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 
+#[allow(dead_code)] // parts only tests/reproducible.rs uses
+#[path = "build/package.rs"]
+mod package;
 #[path = "build/ssp.rs"]
 mod ssp;
+
+use package::{NestedBuild, Platform};
 
 /// (cargo package, modelIdentifier) of every FMU.
 const FMUS: &[(&str, &str)] = &[
@@ -30,17 +37,25 @@ fn main() {
     }
 }
 
+fn flag(name: &str) -> bool {
+    println!("cargo:rerun-if-env-changed={name}");
+    env::var_os(name).is_some_and(|v| !v.is_empty() && v != "0")
+}
+
 fn run() -> Result<(), String> {
     let manifest_dir = PathBuf::from(env::var("CARGO_MANIFEST_DIR").map_err(|e| e.to_string())?);
-    for p in ["build.rs", "Cargo.toml", "Cargo.lock", "crates/fmi2/src", "crates/fmi2/Cargo.toml", "crates/models/src"]
-    {
+    for p in ["build.rs", "build/package.rs", "Cargo.toml", "Cargo.lock", "crates/fmi2/src", "crates/fmi2/Cargo.toml"] {
         println!("cargo:rerun-if-changed={p}");
     }
-    for p in ["crates/models/Cargo.toml", "crates/interface/src", "crates/interface/doc", "crates/interface/Cargo.toml"]
-    {
+    for p in [
+        "crates/models/src",
+        "crates/models/Cargo.toml",
+        "crates/interface/src",
+        "crates/interface/doc",
+        "crates/interface/Cargo.toml",
+    ] {
         println!("cargo:rerun-if-changed={p}");
     }
-    println!("cargo:rerun-if-env-changed=HELMSMAN_SKIP_FMU_BUILD");
     println!("cargo:rerun-if-env-changed=CARGO_TARGET_DIR");
 
     let target_dir = match env::var_os("CARGO_TARGET_DIR") {
@@ -53,43 +68,55 @@ fn run() -> Result<(), String> {
         let path = fmu_dir.join(format!("{id}.fmu"));
         println!("cargo:rustc-env=HELMSMAN_FMU_{}={}", id.to_uppercase(), path.display());
     }
-    if env::var_os("HELMSMAN_SKIP_FMU_BUILD").is_some_and(|v| !v.is_empty() && v != "0") {
+    if flag("HELMSMAN_SKIP_FMU_BUILD") {
         println!("cargo:warning=HELMSMAN_SKIP_FMU_BUILD is set: the FMUs in {} were not rebuilt", fmu_dir.display());
         return Ok(());
     }
 
+    // The platforms: the target's (or, when cross-compiling the master to a
+    // platform of its own, the host's), and win64 when its toolchain is there.
     let target = env::var("TARGET").map_err(|e| e.to_string())?;
     let host = env::var("HOST").map_err(|e| e.to_string())?;
-    let platform = fmi_platform(&target)?;
+    let rustc = env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let primary = Platform::of(&target)
+        .filter(|p| p.folder.starts_with("linux"))
+        .or_else(|| Platform::of(&host))
+        .ok_or_else(|| format!("FMI 2.0 defines no binaries folder for target {target}"))?;
+    let mut platforms = vec![primary];
+    let win64 = Platform::of(package::WIN64_TRIPLE).expect("win64 is an FMI platform");
+    if !platforms.contains(&win64) && !flag("HELMSMAN_SKIP_WIN64") {
+        match package::win64_missing(&rustc) {
+            None => platforms.push(win64),
+            Some(missing) => {
+                println!(
+                    "cargo:warning=the FMUs hold linux64 binaries only: {missing} not installed; for win64 install {}",
+                    package::WIN64_INSTALL
+                );
+                // Look again once something is installed.
+                println!("cargo:rerun-if-env-changed=PATH");
+                println!("cargo:rerun-if-env-changed=CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER");
+                if let Some(s) = package::BuildPaths::new(&manifest_dir, &target_dir, &rustc).sysroot {
+                    println!("cargo:rerun-if-changed={}", s.join("lib/rustlib").display());
+                }
+                for dir in env::split_paths(&env::var_os("PATH").unwrap_or_default()).filter(|d| d.is_dir()) {
+                    println!("cargo:rerun-if-changed={}", dir.display());
+                }
+            }
+        }
+    }
+
     let build_dir = target_dir.join("fmu-build");
     let cargo = env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(&manifest_dir)
-        .args(["build", "--release", "--lib", "--locked"])
-        .arg("--target-dir")
-        .arg(&build_dir)
-        .env("CARGO_BUILD_BUILD_DIR", &build_dir)
-        // Flags and wrappers meant for the outer build (clippy, coverage) must not
-        // leak into the FMU binaries.
-        .env_remove("CARGO_ENCODED_RUSTFLAGS")
-        .env_remove("RUSTC_WORKSPACE_WRAPPER")
-        .env_remove("CARGO_TARGET_DIR")
-        .env_remove("CARGO_PRIMARY_PACKAGE");
-    if env::var("CARGO_NET_OFFLINE").is_ok_and(|v| v == "true" || v == "1") {
-        cmd.arg("--offline");
+    let paths = package::BuildPaths::new(&manifest_dir, &build_dir, &rustc);
+    let packages: Vec<&str> = FMUS.iter().map(|(p, _)| *p).collect();
+    NestedBuild {
+        cargo: &cargo,
+        paths: &paths,
+        platforms: &platforms,
+        packages: &packages,
+        offline: env::var("CARGO_NET_OFFLINE").is_ok_and(|v| v == "true" || v == "1"),
     }
-    if target != host {
-        cmd.args(["--target", &target]);
-    }
-    for (package, _) in FMUS {
-        cmd.args(["-p", package]);
-    }
-    let out = cmd.output().map_err(|e| format!("cannot run the nested cargo build: {e}"))?;
-    if !out.status.success() {
-        return Err(format!("the nested build of the FMU libraries failed:\n{}", String::from_utf8_lossy(&out.stderr)));
-    }
-    let lib_dir = if target != host { build_dir.join(&target).join("release") } else { build_dir.join("release") };
+    .run()?;
 
     fs::create_dir_all(&fmu_dir).map_err(|e| format!("cannot create {}: {e}", fmu_dir.display()))?;
     for (_, id) in FMUS {
@@ -97,60 +124,17 @@ fn run() -> Result<(), String> {
             .into_iter()
             .find(|i| i.model_identifier == *id)
             .ok_or_else(|| format!("no model table for {id}"))?;
-        let lib = lib_dir.join(format!("lib{id}.so"));
-        let binary = fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;
-        let xml = fmi2::describe::model_description(info)?;
-        let html = fmi2::describe::documentation(info);
-        let files: Vec<(String, &[u8])> = vec![
-            ("modelDescription.xml".into(), xml.as_bytes()),
-            (format!("binaries/{platform}/{id}.so"), &binary),
-            ("documentation/index.html".into(), html.as_bytes()),
-        ];
-        let archive = zip_files(&files)?;
-        write_if_changed(&fmu_dir.join(format!("{id}.fmu")), &archive)?;
+        let binaries = package::read_binaries(id, &platforms, &build_dir)?;
+        package::write_if_changed(&fmu_dir.join(format!("{id}.fmu")), &package::fmu_archive(info, &binaries)?)?;
         // OSP-IS: libcosim looks for <modelName>_OspModelDescription.xml beside the .fmu.
         let osp = format!("{id}_OspModelDescription.xml");
         let src = manifest_dir.join("examples/osp").join(&osp);
         if src.is_file() {
             println!("cargo:rerun-if-changed=examples/osp/{osp}");
             let xml = fs::read(&src).map_err(|e| format!("cannot read {}: {e}", src.display()))?;
-            write_if_changed(&fmu_dir.join(&osp), &xml)?;
+            package::write_if_changed(&fmu_dir.join(&osp), &xml)?;
         }
     }
     ssp::write_course_keeping(&fmu_dir)?;
     Ok(())
-}
-
-/// The FMI 2.0 platform folder name of a Rust target triple.
-fn fmi_platform(target: &str) -> Result<&'static str, String> {
-    match target {
-        t if t.starts_with("x86_64-") && t.contains("-linux-") => Ok("linux64"),
-        t if t.starts_with("i686-") && t.contains("-linux-") => Ok("linux32"),
-        t => Err(format!("FMI 2.0 defines no binaries folder for target {t}; only Linux is packaged")),
-    }
-}
-
-/// A deterministic zip (fixed timestamps) of the given files.
-fn zip_files(files: &[(String, &[u8])]) -> Result<Vec<u8>, String> {
-    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644);
-    for (name, data) in files {
-        zip.start_file(name.as_str(), options).map_err(|e| format!("zip {name}: {e}"))?;
-        zip.write_all(data).map_err(|e| format!("zip {name}: {e}"))?;
-    }
-    let cursor = zip.finish().map_err(|e| format!("zip: {e}"))?;
-    Ok(cursor.into_inner())
-}
-
-/// Writes through a temporary file and a rename, and not at all when nothing
-/// changed, so readers never see half a file and mtimes stay put.
-fn write_if_changed(path: &Path, data: &[u8]) -> Result<(), String> {
-    if fs::read(path).is_ok_and(|old| old == data) {
-        return Ok(());
-    }
-    let tmp = path.with_extension("fmu.tmp");
-    fs::write(&tmp, data).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
-    fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }

@@ -13,7 +13,7 @@
 //!
 //! libcosim reads the SSD with boost::property_tree, which sees namespace
 //! prefixes literally and namespace declarations as attributes: hence the fixed
-//! prefixes `ssd:`, `ssc:`, `ssv:`, `osp:`, all declared on the root element, and
+//! prefixes `ssd:`, `ssc:`, `ssv:`, `osp:`, `oms:`, all declared on the root element, and
 //! no attribute on the elements whose children it iterates.
 
 use std::collections::BTreeSet;
@@ -46,6 +46,8 @@ const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
 const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+/// OMSimulator's annotations (the schema URL is its namespace name).
+const NS_OMS: &str = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 
 /// Name of the parameter set of every component.
 const PARAMETER_SET: &str = "paper-scenario";
@@ -72,8 +74,8 @@ pub fn write_course_keeping(fmu_dir: &Path) -> Result<(), String> {
     }
     let mut files: Vec<(String, &[u8])> = vec![("SystemStructure.ssd".into(), ssd.as_bytes())];
     files.extend(fmus.iter().map(|(name, data)| (name.clone(), data.as_slice())));
-    let archive = super::zip_files(&files)?;
-    super::write_if_changed(&fmu_dir.join(ARCHIVE), &archive)
+    let archive = crate::package::zip_files(&files)?;
+    crate::package::write_if_changed(&fmu_dir.join(ARCHIVE), &archive)
 }
 
 type Xml = Writer<Cursor<Vec<u8>>>;
@@ -259,6 +261,7 @@ fn system_structure(infos: &[&'static ModelInfo]) -> Result<String, String> {
             ("xmlns:ssc", NS_SSC.into()),
             ("xmlns:ssv", NS_SSV.into()),
             ("xmlns:osp", NS_OSP.into()),
+            ("xmlns:oms", NS_OMS.into()),
             ("version", "1.0".into()),
             ("name", "CourseKeeping".into()),
             (
@@ -290,6 +293,26 @@ fn system_structure(infos: &[&'static ModelInfo]) -> Result<String, String> {
         )?;
     }
     end(&mut w, "ssd:Connections")?;
+    // OMSimulator picks the system's type from its own annotation (without
+    // one it refuses the import): a fixed-step co-simulation master.
+    start(&mut w, "ssd:Annotations", &[])?;
+    start(&mut w, "ssc:Annotation", &[("type", "org.openmodelica".into())])?;
+    start(&mut w, "oms:Annotations", &[])?;
+    start(&mut w, "oms:SimulationInformation", &[])?;
+    empty(
+        &mut w,
+        "oms:FixedStepMaster",
+        &[
+            ("description", "oms-ma".into()),
+            ("stepSize", de.step_size.to_string()),
+            ("absoluteTolerance", "0.0001".into()),
+            ("relativeTolerance", "0.0001".into()),
+        ],
+    )?;
+    end(&mut w, "oms:SimulationInformation")?;
+    end(&mut w, "oms:Annotations")?;
+    end(&mut w, "ssc:Annotation")?;
+    end(&mut w, "ssd:Annotations")?;
     end(&mut w, "ssd:System")?;
 
     let mut units = Vec::new();

@@ -11,6 +11,7 @@
 
 use std::collections::HashMap;
 use std::io::Read;
+#[cfg(unix)]
 use std::os::unix::process::ExitStatusExt;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -68,6 +69,9 @@ fn spawn_case(case: &str, id: &str, timeout: Duration) -> Outcome {
     let text = format!("{}{}", out.join().unwrap_or_default(), err.join().unwrap_or_default());
     match status {
         None => Outcome::Timeout(text),
+        #[cfg(not(unix))]
+        Some(s) => Outcome::Exited(s.code().unwrap_or(-1), text),
+        #[cfg(unix)]
         Some(s) => match s.signal() {
             Some(sig) => Outcome::Signal(sig, text),
             None => Outcome::Exited(s.code().unwrap_or(-1), text),
