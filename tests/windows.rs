@@ -796,8 +796,7 @@ mod host {
 
     /// helmsman.exe with Windows paths: a scenario and FMUs on C:, given as
     /// `C:\...`, as a UNC-style `\\?\C:\...` path and with backslashes (absolute
-    /// and relative) inside the scenario file; the FMUs get `file:///C:/...`
-    /// resource URIs and accept them.
+    /// and relative) inside the scenario file.
     #[test]
     fn wine_helmsman_exe_takes_windows_paths() {
         let Some(w) = wine() else { return };
@@ -887,14 +886,25 @@ mod host {
         let out = w.run(&w.helmsman, &["simulate", "--scenario", "C:\\no\\such\\scenario.toml"], &[]);
         assert!(!out.status.success() && text(&out).contains("C:\\no\\such\\scenario.toml"), "{}", text(&out));
 
-        // Resource URIs of FMUs unpacked on C: are file:///C:/... and accepted.
+        let _ = std::fs::remove_dir_all(&c);
+    }
+
+    /// FMUs unpacked on a Windows drive get `file:///C:/...` resource URIs from
+    /// the importer, and the DLLs accept them without a warning.
+    #[test]
+    fn wine_resource_uris_are_file_uris_of_the_drive() {
+        let Some(w) = wine() else { return };
+        let dir = w.work.join("resources");
+        std::fs::create_dir_all(&dir).unwrap();
+        for (_, id) in INSTANCES {
+            std::fs::copy(helmsman::fmus::path(id).unwrap(), dir.join(format!("{id}.fmu"))).unwrap();
+        }
         let out = w.run(
             &w.child,
             &["--exact", "wine_child", "--nocapture", "--test-threads=1"],
-            &[("HELMSMAN_WINE_CASE", "resources".into()), ("HELMSMAN_WINE_DIR", format!("{cdir}\\fmu"))],
+            &[("HELMSMAN_WINE_CASE", "resources".into()), ("HELMSMAN_WINE_DIR", win_path(&dir))],
         );
         assert!(out.status.success() && text(&out).contains("WINE-CHILD-OK resources"), "{}", text(&out));
         print!("{}", String::from_utf8_lossy(&out.stdout));
-        let _ = std::fs::remove_dir_all(&c);
     }
 }
