@@ -164,6 +164,13 @@ impl BuildPaths {
 pub fn rustflags(platform: &Platform, paths: &BuildPaths) -> Vec<String> {
     let mut flags = paths.remap_flags();
     if platform.windows {
+        // GNU ld orders the import tables by input file name (SORT in its PE
+        // linker script), comparing mingw's import libraries with rustc's
+        // temporary archives in the target dir: so that order would depend on
+        // where the target dir is. Links to the import libraries inside the
+        // target dir make it the same everywhere.
+        flags.push("-L".into());
+        flags.push(format!("native={}", mingw_lib_dir(&paths.build_dir).display()));
         // No time stamp in the PE header and export table, and the C runtime
         // parts mingw would otherwise take from libgcc_s/libwinpthread DLLs
         // linked statically: the DLL needs only system DLLs.
@@ -171,6 +178,40 @@ pub fn rustflags(platform: &Platform, paths: &BuildPaths) -> Vec<String> {
             .extend(["-C", "link-arg=-Wl,--no-insert-timestamp", "-C", "target-feature=+crt-static"].map(String::from));
     }
     flags
+}
+
+/// Where the nested build links mingw's import libraries from.
+fn mingw_lib_dir(build_dir: &Path) -> PathBuf {
+    build_dir.join("mingw-lib")
+}
+
+/// Fills [`mingw_lib_dir`] with links to (or, without symlinks, copies of)
+/// every import library of the mingw-w64 toolchain.
+fn link_mingw_libs(build_dir: &Path) -> Result<(), String> {
+    let out = Command::new(win64_linker())
+        .arg("-print-file-name=libkernel32.a")
+        .output()
+        .map_err(|e| format!("cannot run the win64 linker: {e}"))?;
+    let kernel32 = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+    let src = kernel32.parent().filter(|_| kernel32.is_file()).ok_or("mingw-w64 has no libkernel32.a")?;
+    let dir = mingw_lib_dir(build_dir);
+    fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    for e in fs::read_dir(src).map_err(|e| format!("{}: {e}", src.display()))? {
+        let from = e.map_err(|e| e.to_string())?.path();
+        if from.extension().is_none_or(|x| x != "a") {
+            continue;
+        }
+        let to = dir.join(from.file_name().unwrap_or_default());
+        if to.symlink_metadata().is_ok() {
+            continue;
+        }
+        #[cfg(unix)]
+        let made = std::os::unix::fs::symlink(&from, &to);
+        #[cfg(not(unix))]
+        let made = fs::copy(&from, &to).map(|_| ());
+        made.map_err(|e| format!("cannot link {}: {e}", to.display()))?;
+    }
+    Ok(())
 }
 
 /// A TOML basic string.
@@ -224,6 +265,9 @@ impl NestedBuild<'_> {
             .env_remove("OUT_DIR");
         if self.offline {
             cmd.arg("--offline");
+        }
+        if self.platforms.iter().any(|p| p.windows) {
+            link_mingw_libs(&self.paths.build_dir)?;
         }
         for p in self.platforms {
             let flags: Vec<String> = rustflags(p, self.paths).iter().map(|f| toml_string(f)).collect();

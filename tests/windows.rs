@@ -559,6 +559,11 @@ mod host {
             .arg("--config")
             // Static C runtime parts: the programs need no mingw DLL.
             .arg(format!("target.{WIN64_TRIPLE}.rustflags=[\"-C\", \"target-feature=+crt-static\"]"))
+            // The programs only drive the DLLs (the FMUs' own math is in the
+            // DLLs, built by build.rs): a quicker optimisation than release's
+            // keeps this cross build short.
+            .args(["--config", "profile.release.lto=false", "--config", "profile.release.opt-level=1"])
+            .args(["--config", "profile.release.codegen-units=16"])
             .env("HELMSMAN_SKIP_FMU_BUILD", "1")
             .env_remove("CARGO_TARGET_DIR")
             .env_remove("RUSTFLAGS")
