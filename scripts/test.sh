@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 cargo build --release --locked --all-targets
+# Includes tests/windows.rs (win64 DLLs under Wine, helmsman.exe) and
+# tests/reproducible.rs (a second clean build of the FMU crates, compared byte for byte).
 cargo test --release --locked
 # A CI-sized leak check (300 lifecycles of every FMU under valgrind, ~10 s).
 scripts/leakcheck.sh 300
