@@ -8,14 +8,15 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use helmsman::master::{FmuCache, System, default_fmu_dir};
+use helmsman::master::{FmuCache, System, check_variable, default_fmu_dir};
 use helmsman::plot::{self, Panel, Series};
 use helmsman::pso::PsoOptions;
 use helmsman::scenario::{Coupling, Scenario, Value};
 use helmsman::tune::{Fitness, Param, TuneSettings, tune};
 use models::Metrics;
+use models::units::RAD_TO_DEG;
 
-const DEG: f64 = 180.0 / std::f64::consts::PI;
+mod cli;
 
 #[derive(Parser)]
 #[command(name = "helmsman", version, about = "Ship course-keeping co-simulation of FMI 2.0 FMUs, with PSO tuning")]
@@ -36,11 +37,11 @@ enum Command {
     /// Run the paper scenario for all three laws; write the paper's figures and a table.
     Compare(CompareArgs),
     /// Identify Nomoto K, T (and α) of a ship FMU from zig-zag manoeuvres.
-    Identify(helmsman::identify::IdentifyArgs),
+    Identify(cli::identify::IdentifyArgs),
     /// Measure the closed loop in-process and through the FMUs, per-call costs and PSO 20×20.
     Bench(BenchArgs),
     /// Run the studies beyond the paper (law 4, SVM dictionary, Monte Carlo, PSO landscape); write EXPERIMENTS.md.
-    Experiment(helmsman::experiment::ExperimentArgs),
+    Experiment(cli::experiment::ExperimentArgs),
 }
 
 #[derive(Args)]
@@ -64,7 +65,7 @@ fn bench(a: BenchArgs, fmu_dir: &Path) -> Result<()> {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum Law {
+enum LawArg {
     /// 1: SVM + L2-gain.
     Svm,
     /// 2: PD.
@@ -75,13 +76,13 @@ enum Law {
     Filtered,
 }
 
-impl Law {
+impl LawArg {
     fn number(self) -> i64 {
         match self {
-            Law::Svm => 1,
-            Law::Pd => 2,
-            Law::Idc => 3,
-            Law::Filtered => 4,
+            LawArg::Svm => 1,
+            LawArg::Pd => 2,
+            LawArg::Idc => 3,
+            LawArg::Filtered => 4,
         }
     }
     fn label(n: i64) -> &'static str {
@@ -108,7 +109,7 @@ struct ScenarioArgs {
     scenario: Option<PathBuf>,
     /// Control law of the CourseController instance.
     #[arg(long, value_enum)]
-    law: Option<Law>,
+    law: Option<LawArg>,
     /// Set a parameter or start value: instance.variable=value (repeatable).
     #[arg(long = "set", value_name = "INSTANCE.VARIABLE=VALUE")]
     set: Vec<String>,
@@ -152,7 +153,7 @@ struct TuneArgs {
     #[arg(long = "param", value_name = "INSTANCE.VARIABLE=LO:HI")]
     params: Vec<String>,
     /// What to minimise.
-    #[arg(long, value_enum, default_value_t = Fitness::YawRateRmse)]
+    #[arg(long, default_value_t = Fitness::YawRateRmse, value_parser = fitness_parser())]
     fitness: Fitness,
     /// Weight of the rudder total variation per second in the rudder-weighted fitness.
     #[arg(long, default_value_t = 0.01)]
@@ -178,6 +179,12 @@ struct CompareArgs {
     plot: PathBuf,
 }
 
+/// `--fitness` takes the library's names, so the help lists them and the JSON spells them the same.
+fn fitness_parser() -> impl clap::builder::TypedValueParser<Value = Fitness> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(Fitness::NAMES).map(|s| s.parse::<Fitness>().unwrap_or_default())
+}
+
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
@@ -186,8 +193,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate(a, &fmu_dir),
         Command::Tune(a) => run_tune(a, &fmu_dir),
         Command::Compare(a) => compare(a, &fmu_dir),
-        Command::Identify(a) => helmsman::identify::run(a, &fmu_dir),
-        Command::Experiment(a) => helmsman::experiment::run(a),
+        Command::Identify(a) => cli::identify::run(a, &fmu_dir),
+        Command::Experiment(a) => cli::experiment::run(a),
         Command::Bench(a) => bench(a, &fmu_dir),
     };
     match result {
@@ -199,12 +206,14 @@ fn main() -> ExitCode {
     }
 }
 
-/// The scenario with --law, --set and --coupling applied.
+/// The scenario with --law, --set and --coupling applied; a --set naming a
+/// variable no FMU of the scenario has is blamed on that --set.
 fn load_scenario(
     path: Option<&Path>,
-    law: Option<Law>,
+    law: Option<LawArg>,
     set: &[String],
     coupling: Option<CouplingArg>,
+    fmu_dir: &Path,
 ) -> Result<Scenario> {
     let mut s = match path {
         Some(p) => Scenario::from_file(p)?,
@@ -220,6 +229,7 @@ fn load_scenario(
         let (name, value) =
             item.split_once('=').ok_or_else(|| anyhow!("--set '{item}' is not of the form instance.variable=value"))?;
         s.split(name.trim()).with_context(|| format!("--set '{item}'"))?;
+        check_variable(&s, &mut FmuCache::new(fmu_dir), name.trim()).with_context(|| format!("--set '{item}'"))?;
         let v = Value::parse(value).with_context(|| format!("--set '{item}'"))?;
         s.parameters.insert(name.trim().to_string(), v);
     }
@@ -233,14 +243,22 @@ fn load_scenario(
     Ok(s)
 }
 
+/// Warns on stderr when a run diverged ([`Metrics::divergence`]); the run
+/// still counts (exit 0): a diverged run is a result, e.g. of a study.
+fn warn_if_diverged(label: &str, m: &Metrics) {
+    if let Some(why) = m.divergence() {
+        eprintln!("warning: {label} diverged: {why}; its metrics describe a lost ship, not course keeping");
+    }
+}
+
 fn print_metrics(label: &str, m: &Metrics) {
     println!(
         "{label:<26} yaw-rate RMSE {:.6} rad/s | heading RMSE {:.5} rad | IAE {:.4} rad·s | max|δc| {:.2}° | max|δ| {:.2}° | TV(δc) {:.4} rad",
         m.yaw_rate_rmse,
         m.heading_rmse,
         m.heading_iae,
-        m.max_abs_rudder_command * DEG,
-        m.max_abs_rudder_angle * DEG,
+        m.max_abs_rudder_command * RAD_TO_DEG,
+        m.max_abs_rudder_angle * RAD_TO_DEG,
         m.rudder_command_total_variation
     );
 }
@@ -269,7 +287,7 @@ impl Trace {
 
 fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
     let s = &a.scenario;
-    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling)?;
+    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
     let mut cache = FmuCache::new(fmu_dir);
     let mut sys = System::new(&scenario, &mut cache, &a.record)?;
     let columns = sys.columns().to_vec();
@@ -306,12 +324,29 @@ fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
         .instance_of("CourseController")
         .and_then(|c| scenario.parameters.get(&format!("{c}.law")))
         .map_or(1, |v| v.as_f64() as i64);
-    print_metrics(&format!("law {law} ({})", Law::label(law)), &metrics);
+    let label = format!("law {law} ({})", LawArg::label(law));
+    print_metrics(&label, &metrics);
+    warn_if_diverged(&label, &metrics);
     if let Some(p) = &a.plot {
         let panels = vec![
-            Panel::new("Heading", "time [s]", "[deg]", vec![trace.series("ψ_d", 4, DEG), trace.series("ψ", 0, DEG)]),
-            Panel::new("Yaw rate", "time [s]", "[deg/s]", vec![trace.series("r_d", 5, DEG), trace.series("r", 1, DEG)]),
-            Panel::new("Rudder", "time [s]", "[deg]", vec![trace.series("δ_c", 3, DEG), trace.series("δ", 2, DEG)]),
+            Panel::new(
+                "Heading",
+                "time [s]",
+                "[deg]",
+                vec![trace.series("ψ_d", 4, RAD_TO_DEG), trace.series("ψ", 0, RAD_TO_DEG)],
+            ),
+            Panel::new(
+                "Yaw rate",
+                "time [s]",
+                "[deg/s]",
+                vec![trace.series("r_d", 5, RAD_TO_DEG), trace.series("r", 1, RAD_TO_DEG)],
+            ),
+            Panel::new(
+                "Rudder",
+                "time [s]",
+                "[deg]",
+                vec![trace.series("δ_c", 3, RAD_TO_DEG), trace.series("δ", 2, RAD_TO_DEG)],
+            ),
         ];
         plot::write_svg(p, "helmsman simulate", &panels, 1000, 260).map_err(|e| anyhow!(e))?;
         eprintln!("wrote {}", p.display());
@@ -321,7 +356,7 @@ fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
 
 fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
     let s = &a.scenario;
-    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling)?;
+    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
     let params = if a.params.is_empty() {
         let ctl = scenario
             .instance_of("CourseController")
@@ -360,12 +395,22 @@ fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     eprintln!(
-        "{} co-simulations in {wall:.2} s ({:.1} ms each on average over {} threads)",
-        report.evaluations + 1,
-        wall * 1e3 / (report.evaluations + 1) as f64,
+        "{} co-simulations ({} PSO evaluations + 1 at the scenario's own values) in {wall:.2} s ({:.1} ms each on average over {} threads)",
+        report.co_simulations,
+        report.evaluations,
+        wall * 1e3 / report.co_simulations.max(1) as f64,
         opts.threads.unwrap_or_else(rayon::current_num_threads)
     );
-    println!("best {:?} = {:.7} (start {:.7})", report.fitness, report.best_fitness, report.initial_fitness);
+    if let Some((at, message)) = &report.refused_example {
+        let at: Vec<String> = at.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        eprintln!(
+            "warning: the FMUs refused {} of {} co-simulations, each scored +inf (wasted); e.g. at {}: {message}",
+            report.refused,
+            report.co_simulations,
+            at.join(", ")
+        );
+    }
+    println!("best {} = {:.7} (start {:.7})", report.fitness, report.best_fitness, report.initial_fitness);
     for (k, v) in &report.best_parameters {
         println!("  {k} = {v}");
     }
@@ -407,7 +452,7 @@ fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
 const SPEC: [(f64, f64); 3] = [(0.003189, 18.07), (0.003215, 18.58), (0.003652, 25.93)];
 
 fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
-    let base = load_scenario(a.scenario.as_deref(), None, &a.set, None)?;
+    let base = load_scenario(a.scenario.as_deref(), None, &a.set, None, fmu_dir)?;
     let ctl = base
         .instance_of("CourseController")
         .ok_or_else(|| anyhow!("compare needs a CourseController FMU"))?
@@ -425,19 +470,21 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
         let mut sys = System::new(&s, &mut cache, &extra)?;
         let mut trace = Trace::default();
         let m = sys.run(&[], |t, row| trace.push(t, row))?;
-        print_metrics(&format!("law {law} ({})", Law::label(law)), &m);
+        let label = format!("law {law} ({})", LawArg::label(law));
+        print_metrics(&label, &m);
+        warn_if_diverged(&label, &m);
         let (rmse, dc) = SPEC[(law - 1) as usize];
         table.push_str(&format!(
             "| {law} {} | {:.6} | {:.5} | {:.4} | {:.2} | {:.2} | {:.4} | {rmse} ({:+.2} %) / {dc} ({:+.2} %) |\n",
-            Law::label(law),
+            LawArg::label(law),
             m.yaw_rate_rmse,
             m.heading_rmse,
             m.heading_iae,
-            m.max_abs_rudder_command * DEG,
-            m.max_abs_rudder_angle * DEG,
+            m.max_abs_rudder_command * RAD_TO_DEG,
+            m.max_abs_rudder_angle * RAD_TO_DEG,
             m.rudder_command_total_variation,
             100.0 * (m.yaw_rate_rmse / rmse - 1.0),
-            100.0 * (m.max_abs_rudder_command * DEG / dc - 1.0),
+            100.0 * (m.max_abs_rudder_command * RAD_TO_DEG / dc - 1.0),
         ));
         traces.push(trace);
     }
@@ -445,10 +492,10 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
     let per_law = |col: usize, scale: f64| -> Vec<Series> {
         traces.iter().zip(short).map(|(t, l)| t.series(l, col, scale)).collect()
     };
-    let mut heading = vec![traces[0].series("ψ_d", 4, DEG)];
-    heading.extend(per_law(0, DEG));
-    let mut yaw = vec![traces[0].series("r_d", 5, DEG)];
-    yaw.extend(per_law(1, DEG));
+    let mut heading = vec![traces[0].series("ψ_d", 4, RAD_TO_DEG)];
+    heading.extend(per_law(0, RAD_TO_DEG));
+    let mut yaw = vec![traces[0].series("r_d", 5, RAD_TO_DEG)];
+    yaw.extend(per_law(1, RAD_TO_DEG));
     let figures: Vec<(&str, &str, Vec<Panel>)> = vec![
         (
             "fig3_tracking.svg",
@@ -465,7 +512,7 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
                             Series::new(
                                 l,
                                 t.t.clone(),
-                                t.columns[4].iter().zip(&t.columns[0]).map(|(d, p)| (d - p) * DEG).collect(),
+                                t.columns[4].iter().zip(&t.columns[0]).map(|(d, p)| (d - p) * RAD_TO_DEG).collect(),
                             )
                         }))
                         .collect()
@@ -479,7 +526,12 @@ fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
                 .iter()
                 .zip(short)
                 .map(|(t, l)| {
-                    Panel::new(l.to_string(), "time [s]", "[deg]", vec![t.series("δ_c", 3, DEG), t.series("δ", 2, DEG)])
+                    Panel::new(
+                        l.to_string(),
+                        "time [s]",
+                        "[deg]",
+                        vec![t.series("δ_c", 3, RAD_TO_DEG), t.series("δ", 2, RAD_TO_DEG)],
+                    )
                 })
                 .collect(),
         ),
