@@ -179,6 +179,23 @@ pub(crate) fn enclosed_path(name: &str) -> Option<PathBuf> {
 
 /// The `file:` URI of an absolute path, every byte outside the unreserved set
 /// and `/` percent-escaped: `file:///tmp/a%20b/resources`.
+/// The path part of a `file:` URI for a Windows path: forward slashes, the
+/// verbatim prefixes of a canonicalized path removed (`\\?\C:\x` is
+/// `/C:/x`, `\\?\UNC\server\share` and `\\server\share` are
+/// `server/share`, so the URI is `file://server/share`).
+#[cfg_attr(unix, allow(dead_code))]
+pub(crate) fn windows_uri_path(path: &str) -> String {
+    let s = path.replace('\\', "/");
+    if let Some(unc) = s.strip_prefix("//?/UNC/") {
+        return unc.to_owned();
+    }
+    let s = s.strip_prefix("//?/").map(str::to_owned).unwrap_or(s);
+    if let Some(unc) = s.strip_prefix("//") {
+        return unc.to_owned(); // \\server\share
+    }
+    if s.starts_with('/') { s } else { format!("/{s}") }
+}
+
 pub(crate) fn file_uri(path: &Path) -> String {
     let mut uri = String::from("file://");
     #[cfg(unix)]
@@ -187,10 +204,7 @@ pub(crate) fn file_uri(path: &Path) -> String {
         path.as_os_str().as_bytes().to_vec()
     };
     #[cfg(not(unix))]
-    let bytes = {
-        let s = path.to_string_lossy().replace('\\', "/");
-        if s.starts_with('/') { s } else { format!("/{s}") }.into_bytes()
-    };
+    let bytes = windows_uri_path(&path.to_string_lossy()).into_bytes();
     for b in bytes {
         if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) || (cfg!(not(unix)) && b == b':') {
             uri.push(char::from(b));

@@ -525,3 +525,12 @@ fn a_deeply_nested_or_attribute_heavy_model_description_is_refused() {
     // The untouched description still parses (the limits are not too tight).
     ModelDescription::parse(GOOD).unwrap();
 }
+
+#[test]
+fn windows_paths_become_file_uri_paths() {
+    use super::archive::windows_uri_path;
+    assert_eq!(windows_uri_path(r"C:\Users\x\res"), "/C:/Users/x/res");
+    assert_eq!(windows_uri_path(r"\\?\C:\Users\x\res"), "/C:/Users/x/res");
+    assert_eq!(windows_uri_path(r"\\?\UNC\server\share\res"), "server/share/res");
+    assert_eq!(windows_uri_path(r"\\server\share\res"), "server/share/res");
+}
