@@ -164,6 +164,70 @@ fn unit_definitions(w: &mut Xml, info: &ModelInfo) {
     }
 }
 
+/// The attributes every variable element carries, in FMI 2.0 and 3.0 alike.
+fn common_attributes(v: &Variable) -> Vec<(&'static str, String)> {
+    let mut a = vec![
+        ("name", v.name.to_string()),
+        ("valueReference", v.value_reference.to_string()),
+        ("description", v.description.to_string()),
+        ("causality", causality(v.causality).into()),
+        ("variability", variability(v.variability).into()),
+    ];
+    if let Some(init) = v.initial {
+        a.push(("initial", initial(init).into()));
+    }
+    a
+}
+
+/// The type's attributes (unit, display unit, bounds, start) in the order both
+/// standards' schemas list them, and the FMI 2.0 element name.
+fn type_attributes(v: &Variable) -> (&'static str, Vec<(&'static str, String)>) {
+    let mut a = Vec::new();
+    let name = match v.kind {
+        Kind::Real { start, unit, min, max } => {
+            if let Some(u) = unit {
+                a.push(("unit", u.name.to_string()));
+                if let Some((d, _)) = u.display {
+                    a.push(("displayUnit", d.to_string()));
+                }
+            }
+            a.extend(min.map(|x| ("min", x.to_string())));
+            a.extend(max.map(|x| ("max", x.to_string())));
+            a.extend(start.map(|x| ("start", x.to_string())));
+            "Real"
+        }
+        Kind::Integer { start, min, max } => {
+            a.extend(min.map(|x| ("min", x.to_string())));
+            a.extend(max.map(|x| ("max", x.to_string())));
+            a.extend(start.map(|x| ("start", x.to_string())));
+            "Integer"
+        }
+        Kind::Boolean { start } => {
+            a.extend(start.map(|b| ("start", b.to_string())));
+            "Boolean"
+        }
+    };
+    (name, a)
+}
+
+/// `<LogCategories>` and `<DefaultExperiment>`: the same in FMI 2.0 and 3.0.
+fn categories_and_experiment(w: &mut Xml, info: &ModelInfo) {
+    w.start("LogCategories", &[]);
+    for (name, description) in LOG_CATEGORIES {
+        w.empty("Category", &[("name", name.into()), ("description", description.into())]);
+    }
+    w.end("LogCategories");
+    let de = info.default_experiment;
+    w.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", de.start_time.to_string()),
+            ("stopTime", de.stop_time.to_string()),
+            ("stepSize", de.step_size.to_string()),
+        ],
+    );
+}
+
 /// The complete `modelDescription.xml` of a Co-Simulation FMU.
 pub fn model_description(info: &ModelInfo) -> Result<String, String> {
     info.check()?;
@@ -210,72 +274,13 @@ fn write(info: &ModelInfo, guid: Option<&str>) -> String {
         ],
     );
     unit_definitions(&mut w, info);
-    w.start("LogCategories", &[]);
-    for (name, description) in LOG_CATEGORIES {
-        w.empty("Category", &[("name", name.into()), ("description", description.into())]);
-    }
-    w.end("LogCategories");
-    let de = info.default_experiment;
-    w.empty(
-        "DefaultExperiment",
-        &[
-            ("startTime", de.start_time.to_string()),
-            ("stopTime", de.stop_time.to_string()),
-            ("stepSize", de.step_size.to_string()),
-        ],
-    );
+    categories_and_experiment(&mut w, info);
     w.start("ModelVariables", &[]);
     for (i, v) in info.variables.iter().enumerate() {
         w.comment(&format!(" index {} ", i + 1));
-        let mut attrs = vec![
-            ("name", v.name.to_string()),
-            ("valueReference", v.value_reference.to_string()),
-            ("description", v.description.to_string()),
-            ("causality", causality(v.causality).into()),
-            ("variability", variability(v.variability).into()),
-        ];
-        if let Some(init) = v.initial {
-            attrs.push(("initial", initial(init).into()));
-        }
-        w.start("ScalarVariable", &attrs);
-        match v.kind {
-            Kind::Real { start, unit, min, max } => {
-                let mut a = Vec::new();
-                if let Some(u) = unit {
-                    a.push(("unit", u.name.to_string()));
-                    if let Some((d, _)) = u.display {
-                        a.push(("displayUnit", d.to_string()));
-                    }
-                }
-                if let Some(x) = min {
-                    a.push(("min", x.to_string()));
-                }
-                if let Some(x) = max {
-                    a.push(("max", x.to_string()));
-                }
-                if let Some(x) = start {
-                    a.push(("start", x.to_string()));
-                }
-                w.empty("Real", &a);
-            }
-            Kind::Integer { start, min, max } => {
-                let mut a = Vec::new();
-                if let Some(x) = min {
-                    a.push(("min", x.to_string()));
-                }
-                if let Some(x) = max {
-                    a.push(("max", x.to_string()));
-                }
-                if let Some(x) = start {
-                    a.push(("start", x.to_string()));
-                }
-                w.empty("Integer", &a);
-            }
-            Kind::Boolean { start } => {
-                let a: Vec<(&str, String)> = start.map(|b| ("start", b.to_string())).into_iter().collect();
-                w.empty("Boolean", &a);
-            }
-        }
+        w.start("ScalarVariable", &common_attributes(v));
+        let (element, attrs) = type_attributes(v);
+        w.empty(element, &attrs);
         w.end("ScalarVariable");
     }
     w.end("ModelVariables");
@@ -377,57 +382,18 @@ fn write_fmi3(info: &ModelInfo, token: Option<&str>) -> String {
         ],
     );
     unit_definitions(&mut w, info);
-    w.start("LogCategories", &[]);
-    for (name, description) in LOG_CATEGORIES {
-        w.empty("Category", &[("name", name.into()), ("description", description.into())]);
-    }
-    w.end("LogCategories");
-    let de = info.default_experiment;
-    w.empty(
-        "DefaultExperiment",
-        &[
-            ("startTime", de.start_time.to_string()),
-            ("stopTime", de.stop_time.to_string()),
-            ("stepSize", de.step_size.to_string()),
-        ],
-    );
+    categories_and_experiment(&mut w, info);
     w.start("ModelVariables", &[]);
     for v in info.variables {
-        let mut a = vec![
-            ("name", v.name.to_string()),
-            ("valueReference", v.value_reference.to_string()),
-            ("description", v.description.to_string()),
-            ("causality", causality(v.causality).into()),
-            ("variability", variability(v.variability).into()),
-        ];
-        if let Some(init) = v.initial {
-            a.push(("initial", initial(init).into()));
-        }
-        let element = match v.kind {
-            Kind::Real { start, unit, min, max } => {
-                if let Some(u) = unit {
-                    a.push(("unit", u.name.to_string()));
-                    if let Some((d, _)) = u.display {
-                        a.push(("displayUnit", d.to_string()));
-                    }
-                }
-                a.extend(min.map(|x| ("min", x.to_string())));
-                a.extend(max.map(|x| ("max", x.to_string())));
-                a.extend(start.map(|x| ("start", x.to_string())));
-                "Float64"
-            }
-            Kind::Integer { start, min, max } => {
-                a.extend(min.map(|x| ("min", x.to_string())));
-                a.extend(max.map(|x| ("max", x.to_string())));
-                a.extend(start.map(|x| ("start", x.to_string())));
-                "Int32"
-            }
-            Kind::Boolean { start } => {
-                a.extend(start.map(|b| ("start", b.to_string())));
-                "Boolean"
-            }
+        let (fmi2_element, attrs) = type_attributes(v);
+        let element = match fmi2_element {
+            "Real" => "Float64",
+            "Integer" => "Int32",
+            _ => "Boolean",
         };
-        w.empty(element, &a);
+        let mut all = common_attributes(v);
+        all.extend(attrs);
+        w.empty(element, &all);
     }
     w.end("ModelVariables");
     w.start("ModelStructure", &[]);
