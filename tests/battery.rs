@@ -890,7 +890,8 @@ fn instantiate_arguments(cx: &Ctx) {
         (
             "remote file URI",
             InstantiateArgs { resources: Some("file://far/r"), logging_on: true, ..Default::default() },
-            "remote host",
+            // Windows has a path for another host (UNC); elsewhere it is refused.
+            if cfg!(windows) { r"\\far\r" } else { "remote host" },
         ),
         (
             "relative resources",
