@@ -299,13 +299,13 @@ impl Variable {
         if let Kind::Real { min, max, .. } = self.kind {
             let below = min.is_some_and(|lo| if self.min_exclusive { v <= lo } else { v < lo });
             if below || max.is_some_and(|hi| v > hi) {
-                return Err(format!(
-                    "'{}' = {v} is outside its range {}{}, {}]",
-                    self.name,
-                    if self.min_exclusive { "(" } else { "[" },
-                    min.map_or("-inf".into(), |x| x.to_string()),
-                    max.map_or("inf".into(), |x| x.to_string())
-                ));
+                let lo = min.map_or("-inf".into(), |x| x.to_string());
+                let hi = max.map_or("inf".into(), |x| x.to_string());
+                return Err(if self.min_exclusive {
+                    format!("'{}' = {v} is outside its range ({lo}, {hi}]: it must be > {lo}", self.name)
+                } else {
+                    format!("'{}' = {v} is outside its range [{lo}, {hi}]", self.name)
+                });
             }
         }
         Ok(())
