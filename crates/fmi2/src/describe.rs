@@ -242,11 +242,18 @@ pub fn guid(info: &ModelInfo) -> String {
     format!("{{{}}}", uuid::Uuid::new_v5(&NAMESPACE, write(info, None).as_bytes()))
 }
 
-fn write(info: &ModelInfo, guid: Option<&str>) -> String {
-    let mut w = Xml::new();
-    let mut root: Vec<(&str, String)> = vec![("fmiVersion", "2.0".into()), ("modelName", info.model_identifier.into())];
-    if let Some(g) = guid {
-        root.push(("guid", g.into()));
+/// The attributes of `<fmiModelDescription>` both versions share; the
+/// identity attribute (`guid`, `instantiationToken`) is left out when `None`,
+/// for hashing.
+fn root_attributes(
+    info: &ModelInfo,
+    version: &str,
+    (id_name, id): (&'static str, Option<&str>),
+) -> Vec<(&'static str, String)> {
+    let mut root: Vec<(&str, String)> =
+        vec![("fmiVersion", version.into()), ("modelName", info.model_identifier.into())];
+    if let Some(id) = id {
+        root.push((id_name, id.into()));
     }
     root.extend([
         ("description", info.description.into()),
@@ -254,8 +261,14 @@ fn write(info: &ModelInfo, guid: Option<&str>) -> String {
         ("version", info.version.into()),
         ("generationTool", format!("helmsman fmi2 {}", env!("CARGO_PKG_VERSION"))),
         ("variableNamingConvention", "flat".into()),
-        ("numberOfEventIndicators", "0".into()),
     ]);
+    root
+}
+
+fn write(info: &ModelInfo, guid: Option<&str>) -> String {
+    let mut w = Xml::new();
+    let mut root = root_attributes(info, "2.0", ("guid", guid));
+    root.push(("numberOfEventIndicators", "0".into()));
     w.start("fmiModelDescription", &root);
     w.empty(
         "CoSimulation",
@@ -348,17 +361,7 @@ fn vr_list(deps: &[u32]) -> String {
 
 fn write_fmi3(info: &ModelInfo, token: Option<&str>) -> String {
     let mut w = Xml::new();
-    let mut root: Vec<(&str, String)> = vec![("fmiVersion", "3.0".into()), ("modelName", info.model_identifier.into())];
-    if let Some(t) = token {
-        root.push(("instantiationToken", t.into()));
-    }
-    root.extend([
-        ("description", info.description.into()),
-        ("author", info.author.into()),
-        ("version", info.version.into()),
-        ("generationTool", format!("helmsman fmi2 {}", env!("CARGO_PKG_VERSION"))),
-        ("variableNamingConvention", "flat".into()),
-    ]);
+    let root = root_attributes(info, "3.0", ("instantiationToken", token));
     w.start("fmiModelDescription", &root);
     let t = || "true".to_string();
     let f = || "false".to_string();
