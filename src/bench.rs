@@ -3,6 +3,7 @@
 //! through the FMUs, per-call costs of the FMI functions, and PSO 20×20.
 //! Every figure is measured in the same run, so ratios compare like with like.
 
+use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
 use anyhow::{Result, anyhow};
@@ -14,22 +15,70 @@ use crate::pso::PsoOptions;
 use crate::scenario::Scenario;
 use crate::tune::{Fitness, Param, TuneReport, TuneSettings, tune};
 
-/// Median wall time of `f` over repeated runs: at least `min_runs`, and until
-/// `budget` has passed.
-pub fn median_time(min_runs: usize, budget: Duration, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
-    f()?; // warm-up: page in code and data
+/// Wall times of one measurement over repeated runs.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Spread {
+    /// The fastest run: the figure reported, the least disturbed by other load.
+    pub min: f64,
+    /// The median run.
+    pub median: f64,
+    /// The slowest run.
+    pub max: f64,
+    /// Runs timed (after one warm-up).
+    pub runs: usize,
+}
+
+impl Spread {
+    fn of(mut times: Vec<f64>) -> Spread {
+        times.sort_by(f64::total_cmp);
+        let runs = times.len();
+        Spread { min: times[0], median: times[runs / 2], max: times[runs - 1], runs }
+    }
+
+    /// Each figure divided by `n` (a batch of n calls → one call).
+    fn per(self, n: usize) -> Spread {
+        let n = n as f64;
+        Spread { min: self.min / n, median: self.median / n, max: self.max / n, runs: self.runs }
+    }
+
+    /// median / min − 1: how much slower the typical run was than the best.
+    pub fn excess(&self) -> f64 {
+        self.median / self.min - 1.0
+    }
+}
+
+/// A spread whose median exceeds its minimum by more than this says that
+/// something else was using the machine during the measurement.
+pub const BUSY_EXCESS: f64 = 0.10;
+
+/// Wall times of `fs` run in turn (one of each per round), for at least
+/// `min_rounds` rounds and until `budget` has passed: interleaving puts the
+/// figures that are compared with each other under the same load.
+pub fn interleaved<const N: usize>(
+    min_rounds: usize,
+    budget: Duration,
+    fs: &mut [&mut dyn FnMut() -> Result<()>; N],
+) -> Result<[Spread; N]> {
+    for f in fs.iter_mut() {
+        f()?; // warm-up: page in code and data
+    }
     let start = Instant::now();
-    let mut times = Vec::new();
-    while times.len() < min_runs || start.elapsed() < budget {
-        let t = Instant::now();
-        f()?;
-        times.push(t.elapsed().as_secs_f64());
-        if times.len() >= 10_000 {
-            break;
+    let mut times: [Vec<f64>; N] = std::array::from_fn(|_| Vec::new());
+    while times[0].len() < min_rounds || (start.elapsed() < budget && times[0].len() < 10_000) {
+        for (f, t) in fs.iter_mut().zip(times.iter_mut()) {
+            let t0 = Instant::now();
+            f()?;
+            t.push(t0.elapsed().as_secs_f64());
         }
     }
-    times.sort_by(f64::total_cmp);
-    Ok(times[times.len() / 2])
+    Ok(times.map(Spread::of))
+}
+
+/// Wall times of `f` over repeated runs: at least `min_runs`, and until
+/// `budget` has passed.
+pub fn repeated(min_runs: usize, budget: Duration, mut f: impl FnMut() -> Result<()>) -> Result<Spread> {
+    let [s] = interleaved(min_runs, budget, &mut [&mut f])?;
+    Ok(s)
 }
 
 /// One in-process run of the paper scenario (models crate, no FMI).
@@ -37,12 +86,13 @@ pub fn inprocess_closed_loop() -> Result<models::Metrics> {
     models::simulate(&models::ClosedLoopScenario::paper(), |_| {}).map_err(|e| anyhow!(e))
 }
 
-/// The results of `helmsman bench`.
+/// The results of `helmsman bench`: every time is the minimum over repeats
+/// (its spread in `spread`, under the same key).
 #[derive(Clone, Debug, Serialize)]
 pub struct BenchReport {
-    /// Paper scenario (15 001 samples) in-process, median seconds per run.
+    /// Paper scenario (15 001 samples) in-process, seconds per run.
     pub inprocess_closed_loop_s: f64,
-    /// The same through the three FMUs with the Rust master, median s per run.
+    /// The same through the three FMUs with the Rust master, seconds per run.
     pub fmi_closed_loop_s: f64,
     /// fmi_closed_loop_s / inprocess_closed_loop_s.
     pub fmi_over_inprocess: f64,
@@ -60,20 +110,26 @@ pub struct BenchReport {
     pub get_set_state_s: f64,
     /// fmi2SerializeFMUstate + fmi2DeSerializeFMUstate of the controller, seconds per pair.
     pub serialize_state_s: f64,
-    /// `tune` with 20 particles × 20 iterations (420 co-simulations), wall seconds.
+    /// `tune` with 20 particles × 20 iterations (421 co-simulations), wall seconds.
     pub tune_20x20_s: f64,
     /// Worker threads used by the tuning run.
     pub threads: usize,
+    /// min / median / max and the number of runs of every time above, by key.
+    pub spread: BTreeMap<&'static str, Spread>,
+    /// Measurements whose median exceeded their minimum by more than
+    /// [`BUSY_EXCESS`]: the machine was busy, rerun on a quiet one.
+    pub busy: Vec<String>,
 }
 
-fn per_call(n: usize, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
-    let total = median_time(5, Duration::from_millis(300), || {
+/// Seconds per call of `f`, timed in batches of `n` calls.
+fn per_call(n: usize, mut f: impl FnMut() -> Result<()>) -> Result<Spread> {
+    let batch = repeated(7, Duration::from_millis(300), || {
         for _ in 0..n {
             f()?;
         }
         Ok(())
     })?;
-    Ok(total / n as f64)
+    Ok(batch.per(n))
 }
 
 /// An instance of `id` from `cache`, set up at t = 0 and initialized (stepping mode).
@@ -119,7 +175,7 @@ impl Stepper {
 }
 
 /// Times `f` per FMI step of an instance that advances its own time.
-fn do_step_cost(cache: &mut FmuCache, id: &str) -> Result<f64> {
+fn do_step_cost(cache: &mut FmuCache, id: &str) -> Result<Spread> {
     let mut stepper = Stepper::new(cache, id)?;
     per_call(10_000, || stepper.step())
 }
@@ -190,29 +246,62 @@ pub fn tune_paper(scenario: &Scenario, cache: &FmuCache, threads: Option<usize>)
     tune(scenario, cache, &settings, &opts, |_| {})
 }
 
+/// Runs of the tuning measurement; its minimum is reported.
+const TUNE_REPEATS: usize = 3;
+
 /// Runs every measurement; `tune_threads` as for `helmsman tune --threads`.
-pub fn run(cache: &FmuCache, tune_threads: Option<usize>) -> Result<BenchReport> {
+/// `progress` is told the name of each measurement as it starts.
+pub fn run(cache: &FmuCache, tune_threads: Option<usize>, mut progress: impl FnMut(&str)) -> Result<BenchReport> {
     let mut cache = cache.clone();
-    let budget = Duration::from_secs(2);
-    let inprocess = median_time(20, budget, || inprocess_closed_loop().map(|_| ()))?;
+    let mut spread = BTreeMap::new();
+    let mut keep = |key: &'static str, s: Spread| {
+        spread.insert(key, s);
+        s.min
+    };
+
+    progress("paper scenario, in-process and through the FMUs");
     let scenario = Scenario::paper();
     let mut sys = System::new(&scenario, &mut cache, &[])?;
-    let fmi = median_time(20, budget, || sys.run(&[], |_, _| {}).map(|_| ()))?;
+    let [inprocess, fmi] = interleaved(
+        20,
+        Duration::from_secs(3),
+        &mut [&mut || inprocess_closed_loop().map(|_| ()), &mut || sys.run(&[], |_, _| {}).map(|_| ())],
+    )?;
+    let inprocess = keep("inprocess_closed_loop_s", inprocess);
+    let fmi = keep("fmi_closed_loop_s", fmi);
 
-    let ship = do_step_cost(&mut cache, "NomotoShip")?;
-    let controller = do_step_cost(&mut cache, "CourseController")?;
-    let reference = do_step_cost(&mut cache, "HeadingReference")?;
+    progress("fmi2DoStep of each FMU");
+    let ship = keep("do_step_ship_s", do_step_cost(&mut cache, "NomotoShip")?);
+    let controller = keep("do_step_controller_s", do_step_cost(&mut cache, "CourseController")?);
+    let reference = keep("do_step_reference_s", do_step_cost(&mut cache, "HeadingReference")?);
 
+    progress("get, set and FMU state calls");
     let mut ctl = ControllerCalls::new(&mut cache)?;
-    let set6 = per_call(100_000, || ctl.set_inputs())?;
-    let get1 = per_call(100_000, || ctl.get_command().map(|_| ()))?;
-    let get_set = per_call(10_000, || ctl.get_set_state())?;
-    let serialize = per_call(10_000, || ctl.serialize_state())?;
+    let set6 = keep("set_real_6_s", per_call(100_000, || ctl.set_inputs())?);
+    let get1 = keep("get_real_1_s", per_call(100_000, || ctl.get_command().map(|_| ()))?);
+    let get_set = keep("get_set_state_s", per_call(10_000, || ctl.get_set_state())?);
+    let serialize = keep("serialize_state_s", per_call(10_000, || ctl.serialize_state())?);
 
-    let t = Instant::now();
-    tune_paper(&scenario, &cache, tune_threads)?;
-    let tune_s = t.elapsed().as_secs_f64();
+    progress("tune 20×20");
+    let mut times = Vec::new();
+    for _ in 0..TUNE_REPEATS {
+        let t = Instant::now();
+        tune_paper(&scenario, &cache, tune_threads)?;
+        times.push(t.elapsed().as_secs_f64());
+    }
+    let tune_s = keep("tune_20x20_s", Spread::of(times));
 
+    let busy = spread
+        .iter()
+        .filter(|(_, s)| s.excess() > BUSY_EXCESS)
+        .map(|(k, s)| {
+            format!(
+                "{k}: median {:.0} % above the minimum over {} runs (the machine was busy; rerun on a quiet one)",
+                100.0 * s.excess(),
+                s.runs
+            )
+        })
+        .collect();
     Ok(BenchReport {
         inprocess_closed_loop_s: inprocess,
         fmi_closed_loop_s: fmi,
@@ -226,30 +315,49 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>) -> Result<BenchReport>
         serialize_state_s: serialize,
         tune_20x20_s: tune_s,
         threads: tune_threads.unwrap_or_else(rayon::current_num_threads),
+        spread,
+        busy,
     })
 }
 
 impl BenchReport {
-    /// A human-readable table.
+    /// A human-readable table: the minimum of each time, with its median and
+    /// maximum, then any busy-machine warnings.
     pub fn table(&self) -> String {
         let us = |s: f64| format!("{:.3} µs", s * 1e6);
         let ms = |s: f64| format!("{:.3} ms", s * 1e3);
-        let rows = [
-            ("paper scenario in-process (15 001 samples)", ms(self.inprocess_closed_loop_s)),
-            ("paper scenario through the FMUs (Rust master)", ms(self.fmi_closed_loop_s)),
-            ("  ratio FMI / in-process", format!("{:.2}×", self.fmi_over_inprocess)),
-            ("fmi2DoStep NomotoShip", us(self.do_step_ship_s)),
-            ("fmi2DoStep CourseController", us(self.do_step_controller_s)),
-            ("fmi2DoStep HeadingReference", us(self.do_step_reference_s)),
-            ("fmi2SetReal, 6 controller inputs", us(self.set_real_6_s)),
-            ("fmi2GetReal, rudder_command", us(self.get_real_1_s)),
-            ("fmi2GetFMUstate + fmi2SetFMUstate", us(self.get_set_state_s)),
-            ("fmi2SerializeFMUstate + fmi2DeSerializeFMUstate", us(self.serialize_state_s)),
-            ("tune 20×20 (420 co-simulations)", format!("{:.3} s on {} threads", self.tune_20x20_s, self.threads)),
+        let sec = |s: f64| format!("{s:.3} s");
+        let tune = format!("tune 20×20 (421 co-simulations, {} threads)", self.threads);
+        let rows: [(&str, &str, &dyn Fn(f64) -> String); 11] = [
+            ("paper scenario in-process (15 001 samples)", "inprocess_closed_loop_s", &ms),
+            ("paper scenario through the FMUs (Rust master)", "fmi_closed_loop_s", &ms),
+            ("fmi2DoStep NomotoShip", "do_step_ship_s", &us),
+            ("fmi2DoStep CourseController", "do_step_controller_s", &us),
+            ("fmi2DoStep HeadingReference", "do_step_reference_s", &us),
+            ("fmi2SetReal, 6 controller inputs", "set_real_6_s", &us),
+            ("fmi2GetReal, rudder_command", "get_real_1_s", &us),
+            ("fmi2GetFMUstate + fmi2SetFMUstate", "get_set_state_s", &us),
+            ("fmi2SerializeFMUstate + fmi2DeSerializeFMUstate", "serialize_state_s", &us),
+            (&tune, "tune_20x20_s", &sec),
+            ("", "", &sec),
         ];
-        let mut out = String::from("| measurement | median |\n|---|---|\n");
-        for (k, v) in rows {
-            out.push_str(&format!("| {k} | {v} |\n"));
+        let mut out = String::from("| measurement | min | median | max | runs |\n|---|---|---|---|---|\n");
+        for (label, key, unit) in rows {
+            if let Some(s) = self.spread.get(key) {
+                out.push_str(&format!(
+                    "| {label} | {} | {} | {} | {} |\n",
+                    unit(s.min),
+                    unit(s.median),
+                    unit(s.max),
+                    s.runs
+                ));
+            }
+            if key == "fmi_closed_loop_s" {
+                out.push_str(&format!("| ratio FMI / in-process (minima) | {:.2}× | | | |\n", self.fmi_over_inprocess));
+            }
+        }
+        for b in &self.busy {
+            out.push_str(&format!("\nwarning: {b}\n"));
         }
         out
     }

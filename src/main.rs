@@ -55,7 +55,18 @@ struct BenchArgs {
 }
 
 fn bench(a: BenchArgs, fmu_dir: &Path) -> Result<()> {
-    let report = helmsman::bench::run(&FmuCache::new(fmu_dir), a.threads.map(|t| t as usize))?;
+    let stages = indicatif::ProgressBar::new(4).with_style(
+        indicatif::ProgressStyle::with_template("bench [{pos}/{len}] {msg} [{elapsed}]")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let report = helmsman::bench::run(&FmuCache::new(fmu_dir), a.threads.map(|t| t as usize), |stage| {
+        stages.inc(1);
+        stages.set_message(stage.to_string());
+    })?;
+    stages.finish_and_clear();
+    for b in &report.busy {
+        eprintln!("warning: {b}");
+    }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {

@@ -81,6 +81,18 @@ macro_rules! fmu_variables {
 
         impl $crate::model::Variables for $model {
             #[allow(unused_variables, clippy::needless_return)]
+            fn has_check(base: $crate::model::BaseType, vr: u32) -> bool {
+                $({
+                    const VAR: $crate::Variable = $var;
+                    if vr == $c && base == VAR.base_type() {
+                        return $crate::__fmu_has_check!($($acc)*)
+                            || ($crate::__fmu_has_validate!($validate)
+                                && matches!(VAR.causality, $crate::Causality::Parameter));
+                    }
+                })*
+                true
+            }
+            #[allow(unused_variables, clippy::needless_return)]
             fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
                 let $v = value;
                 $($crate::__fmu_if_type!(real, $ty, {
@@ -214,6 +226,31 @@ macro_rules! __fmu_setter {
     };
     // Read-only: the layer refuses sets of outputs and locals by causality.
     ($c:ident, $vr:ident, $v:ident, $hooks:tt, { $var:expr }, ) => {};
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmu_has_check {
+    (check($($e:tt)*) $($rest:tt)*) => {
+        true
+    };
+    ($other:ident($($x:tt)*) $($rest:tt)*) => {
+        $crate::__fmu_has_check!($($rest)*)
+    };
+    () => {
+        false
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmu_has_validate {
+    ([]) => {
+        false
+    };
+    ([$($validate:tt)+]) => {
+        true
+    };
 }
 
 #[doc(hidden)]

@@ -443,6 +443,15 @@ impl ModelInfo {
 /// right type, allowed in the current state, finite, within the declared
 /// bounds), so the model only does what only it knows.
 pub trait Variables {
+    /// Whether `check_real` / `check_integer` may refuse a value of this
+    /// variable; the layer skips the call for the others. `true` unless known
+    /// otherwise (the default is always correct, only slower).
+    fn has_check(_base: BaseType, _vr: u32) -> bool
+    where
+        Self: Sized,
+    {
+        true
+    }
     /// Model-specific check of a Real value about to be set (e.g. σ > 0).
     fn check_real(&self, _vr: u32, _value: f64) -> Result<(), String> {
         Ok(())
@@ -484,7 +493,9 @@ pub trait Model: Variables + Clone + Serialize + DeserializeOwned + 'static {
     /// and sets the initial state. On `Err` the instance must be unchanged.
     fn exit_initialization(&mut self, start_time: f64) -> Result<(), String>;
 
-    /// Checks that a step of size `h` can be taken (e.g. not too many internal steps).
+    /// Checks that a step of size `h` can be taken (e.g. not too many internal
+    /// steps). It must depend only on `h` and the parameters: the layer skips
+    /// it for a step size it has accepted until a parameter or the state changes.
     fn check_step(&self, _h: f64) -> Result<(), String> {
         Ok(())
     }

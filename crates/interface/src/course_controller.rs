@@ -7,6 +7,7 @@
 //! t_k; `fmi2DoStep(t_k, h)` then advances the tuning law with the t_k values.
 
 use fmi2::{DefaultExperiment, Model, ModelInfo, Variable as V, units};
+use models::controller::Evaluation;
 use models::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
 use serde::{Deserialize, Serialize};
 
@@ -192,19 +193,21 @@ fmi2::fmu_variables! {
         => field(m.controller.params.heading_weight);
 }
 
-/// CourseController as an FMU: the controller, its held inputs, and a cache of
-/// the outputs at the current inputs (recomputed after any set or step).
+/// CourseController as an FMU: the controller, its held inputs, and the
+/// evaluation of the law at those inputs (made when an output is first read,
+/// dropped by any set or step), which `fmi2DoStep` then advances with, so
+/// that each sample is computed once.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CourseControllerFmu {
     controller: CourseController,
     inputs: ControllerInputs,
     #[serde(skip)]
-    cache: Option<ControllerOutputs>,
+    cache: Option<Evaluation>,
 }
 
 impl CourseControllerFmu {
     fn outputs(&mut self) -> &ControllerOutputs {
-        self.cache.get_or_insert_with(|| self.controller.outputs(&self.inputs))
+        self.cache.get_or_insert_with(|| self.controller.evaluate(&self.inputs)).outputs()
     }
 }
 
@@ -242,8 +245,17 @@ impl Model for CourseControllerFmu {
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
-        self.controller.step(&self.inputs, h)?;
+        // The cached evaluation is of these inputs and this state: every set
+        // and step drops it.
+        let stepped = match &self.cache {
+            Some(ev) => self.controller.advance(&self.inputs, ev, h),
+            None => {
+                let ev = self.controller.evaluate(&self.inputs);
+                self.controller.advance(&self.inputs, &ev, h)
+            }
+        };
         self.cache = None;
+        stepped?;
         Ok(())
     }
 

@@ -311,7 +311,9 @@ pub fn simulate_plant(
             yaw_rate: ship.yaw_rate(),
             rudder_angle: ship.rudder_angle(),
         };
-        let out = ctrl.outputs(&inputs);
+        // One evaluation per sample serves the outputs and the step.
+        let ev = ctrl.evaluate(&inputs);
+        let out = ev.outputs();
         let sample = Sample {
             time: t,
             heading: inputs.heading,
@@ -335,8 +337,9 @@ pub fn simulate_plant(
         if k == n {
             break;
         }
-        ctrl.step(&inputs, h).map_err(|e| format!("controller at t={t}: {e}"))?;
-        ship.advance(t, h, out.rudder_command).map_err(|e| format!("ship at t={t}: {e}"))?;
+        let command = out.rudder_command;
+        ctrl.advance(&inputs, &ev, h).map_err(|e| format!("controller at t={t}: {e}"))?;
+        ship.advance(t, h, command).map_err(|e| format!("ship at t={t}: {e}"))?;
         reference.step(t, h, s.heading_setpoint).map_err(|e| format!("reference at t={t}: {e}"))?;
     }
     Ok(acc.finish())

@@ -77,7 +77,10 @@ pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_
         if !(t + h).is_finite() {
             return Err(format!("the step to {t} + {h} leaves the range of time"));
         }
-        this.model.check_step(h)?;
+        if this.step_checked != Some(h.to_bits()) {
+            this.model.check_step(h)?;
+            this.step_checked = Some(h.to_bits());
+        }
         this.model.do_step(t, h)?;
         this.time = t + h;
         Ok(fmi2Status::fmi2OK)

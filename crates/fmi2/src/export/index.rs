@@ -4,47 +4,107 @@
 //! scanning the table (the table stays the only source of truth).
 
 use super::phase::Phase;
-use crate::model::{BaseType, Causality, Initial, Model, Variability, Variable};
+use crate::model::{BaseType, Causality, Initial, Kind, Model, Variability, Variable};
+
+/// What the get/set hot path needs to know of one variable, found with one
+/// indexed load: whether it exists, when it may be set, and its range.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Slot {
+    /// The variable (for messages and the cold paths).
+    pub(crate) var: Option<&'static Variable>,
+    /// The phases (bits) in which the variable may be set.
+    pub(crate) settable_in: u8,
+    /// The independent variable: its value is the instance time.
+    pub(crate) independent: bool,
+    /// The model has a check of its own for this variable ([`Variables::has_check`]).
+    pub(crate) model_check: bool,
+    /// A parameter: setting it may change what `Model::check_step` answers.
+    pub(crate) parameter: bool,
+    /// A value passes the declared range (and finiteness) iff `lo <= v <= hi`:
+    /// the bounds are finite (±f64::MAX when open, so ±inf and NaN fail),
+    /// an exclusive minimum is moved up to the next f64.
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+}
+
+impl Slot {
+    const NONE: Slot =
+        Slot { var: None, settable_in: 0, independent: false, model_check: true, parameter: false, lo: 0.0, hi: -1.0 };
+
+    fn of<M: Model>(var: &'static Variable) -> Slot {
+        let phases = [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete];
+        let (lo, hi) = match var.kind {
+            Kind::Real { min, max, .. } => {
+                let lo = min.map_or(-f64::MAX, |lo| if var.min_exclusive { lo.next_up() } else { lo });
+                (lo.max(-f64::MAX), max.unwrap_or(f64::MAX).min(f64::MAX))
+            }
+            Kind::Integer { min, max, .. } => (min.unwrap_or(i32::MIN) as f64, max.unwrap_or(i32::MAX) as f64),
+            Kind::Boolean { .. } => (0.0, 1.0),
+        };
+        Slot {
+            var: Some(var),
+            settable_in: phases.iter().filter(|p| settable(var, **p).is_ok()).fold(0, |m, p| m | p.bit()),
+            independent: var.causality == Causality::Independent,
+            model_check: M::has_check(var.base_type(), var.value_reference),
+            parameter: var.causality == Causality::Parameter,
+            lo,
+            hi,
+        }
+    }
+}
 
 /// The variables of a model by base type and value reference.
 pub(crate) struct VarIndex {
-    /// Per base type (Real, Integer, Boolean): table position + 1 by value
-    /// reference (0 = none).
-    by_vr: [Vec<u16>; 3],
-    /// Per table position: the phases (bits) in which the variable may be set.
-    settable_in: Vec<u8>,
+    /// Per base type (Real, Integer, Boolean): the slot of each value
+    /// reference below [`INDEXED_VRS`].
+    slots: [Vec<Slot>; 3],
 }
 
 /// Value references above this are looked up by scanning (none of ours are).
 const INDEXED_VRS: u32 = 4096;
 
 impl VarIndex {
-    pub(crate) fn new(vars: &[Variable]) -> Self {
-        let mut by_vr: [Vec<u16>; 3] = Default::default();
-        for (i, v) in vars.iter().enumerate() {
-            let Some(slot) = by_vr.get_mut(v.base_type() as usize) else { continue };
+    pub(crate) fn new<M: Model>() -> Self {
+        let mut slots: [Vec<Slot>; 3] = Default::default();
+        for v in M::INFO.variables {
+            let Some(table) = slots.get_mut(v.base_type() as usize) else { continue };
             let vr = v.value_reference as usize;
-            if v.value_reference < INDEXED_VRS && i < u16::MAX as usize {
-                if slot.len() <= vr {
-                    slot.resize(vr + 1, 0);
+            if v.value_reference < INDEXED_VRS {
+                if table.len() <= vr {
+                    table.resize(vr + 1, Slot::NONE);
                 }
-                slot[vr] = i as u16 + 1;
+                table[vr] = Slot::of::<M>(v);
             }
         }
-        let phases = [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete];
-        let settable_in = vars
-            .iter()
-            .map(|v| phases.iter().filter(|p| settable(v, **p).is_ok()).fold(0, |m, p| m | p.bit()))
-            .collect();
-        VarIndex { by_vr, settable_in }
+        VarIndex { slots }
+    }
+
+    /// The slot of a value reference of type `base` from the dense index
+    /// (`None`: unknown, of another type, or beyond the index: see [`VarIndex::slot_slow`]).
+    #[inline(always)]
+    pub(crate) fn slot(&self, base: BaseType, vr: u32) -> Option<&Slot> {
+        let s = self.slots.get(base as usize)?.get(vr as usize)?;
+        if s.var.is_some() { Some(s) } else { None }
+    }
+
+    /// The slot of a value reference the dense index does not hold (made on
+    /// the fly for one far beyond it), or the message naming why there is no
+    /// such variable.
+    #[cold]
+    #[inline(never)]
+    pub(crate) fn slot_slow<M: Model>(&self, base: BaseType, vr: u32) -> Result<Slot, String> {
+        match self.get::<M>(base, vr) {
+            Some(v) => Ok(Slot::of::<M>(v)),
+            None => Err(lookup_error::<M>(base, vr)),
+        }
     }
 
     /// Whether the variable with this value reference may be set in `phase`.
     #[inline]
+    #[cfg(test)]
     pub(crate) fn may_set(&self, base: BaseType, vr: u32, var: &'static Variable, phase: Phase) -> Result<(), String> {
-        let pos = self.by_vr.get(base as usize).and_then(|t| t.get(vr as usize)).copied().unwrap_or(0);
-        match self.settable_in.get((pos as usize).wrapping_sub(1)) {
-            Some(mask) if mask & phase.bit() != 0 => Ok(()),
+        match self.slots.get(base as usize).and_then(|t| t.get(vr as usize)) {
+            Some(s) if s.var.is_some() && s.settable_in & phase.bit() != 0 => Ok(()),
             _ => settable(var, phase),
         }
     }
@@ -57,10 +117,7 @@ impl VarIndex {
         if vr >= INDEXED_VRS {
             return M::INFO.variable(base, vr);
         }
-        match self.by_vr[base as usize].get(vr as usize) {
-            Some(&i) if i > 0 => M::INFO.variables.get(i as usize - 1),
-            _ => None,
-        }
+        self.slots[base as usize].get(vr as usize).and_then(|s| s.var)
     }
 }
 
@@ -118,7 +175,7 @@ mod tests {
 
     #[test]
     fn finds_every_variable_by_type_and_value_reference() {
-        let index = VarIndex::new(Tiny::INFO.variables);
+        let index = VarIndex::new::<Tiny>();
         for v in Tiny::INFO.variables {
             let found = lookup::<Tiny>(&index, v.base_type(), v.value_reference).unwrap();
             assert_eq!(found.name, v.name);
@@ -129,7 +186,7 @@ mod tests {
 
     #[test]
     fn unknown_and_mistyped_references_are_named() {
-        let index = VarIndex::new(Tiny::INFO.variables);
+        let index = VarIndex::new::<Tiny>();
         assert_eq!(lookup::<Tiny>(&index, BaseType::Real, 77).unwrap_err(), "unknown Real value reference 77");
         let e = lookup::<Tiny>(&index, BaseType::Integer, test_model::GAIN).unwrap_err();
         assert_eq!(e, "value reference 1 is 'gain' of type Real, not a Integer variable");
@@ -139,7 +196,7 @@ mod tests {
 
     #[test]
     fn who_may_be_set_when() {
-        let index = VarIndex::new(Tiny::INFO.variables);
+        let index = VarIndex::new::<Tiny>();
         let var = |vr| lookup::<Tiny>(&index, BaseType::Real, vr).unwrap();
         let (gain, input, out, time) =
             (var(test_model::GAIN), var(test_model::U), var(test_model::X), var(test_model::TIME));

@@ -38,6 +38,10 @@ pub struct Instance<M: Model> {
     /// not in here is refused without being dereferenced.
     pub(crate) states: Vec<*mut Snapshot<M>>,
     pub(crate) index: VarIndex,
+    /// The bits of the last step size `Model::check_step` accepted, while no
+    /// parameter and no state has changed since: the check is then skipped
+    /// (it depends only on the step size and the parameters).
+    pub(crate) step_checked: Option<u64>,
 }
 
 const fn fnv1a(bytes: &[u8]) -> u64 {
@@ -171,7 +175,8 @@ pub unsafe fn instantiate<M: Model>(
             env: cb.componentEnvironment,
             enabled: initial_categories(logging_on != FMI2_FALSE),
             states: Vec::new(),
-            index: VarIndex::new(M::INFO.variables),
+            index: VarIndex::new::<M>(),
+            step_checked: None,
         };
         let refuse = |inst: &Instance<M>, msg: String| {
             inst.log(fmi2Status::fmi2Error, Category::Error, || format!("fmi2Instantiate: {msg}"));

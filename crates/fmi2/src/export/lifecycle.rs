@@ -62,6 +62,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2ExitInitializationMode".into());
         this.model.exit_initialization(this.start_time)?;
+        this.step_checked = None;
         this.phase = Phase::StepComplete;
         Ok(fmi2Status::fmi2OK)
     };
@@ -91,6 +92,7 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2Reset".into());
         this.model = M::instantiate();
+        this.step_checked = None;
         this.phase = Phase::Instantiated;
         this.time = 0.0;
         this.start_time = 0.0;

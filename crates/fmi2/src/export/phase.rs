@@ -5,34 +5,31 @@
 use serde::{Deserialize, Serialize};
 
 /// Lifecycle states of an instance (FMI 2.0 §4.2.4). Steps are synchronous, so
-/// `stepInProgress`, `stepFailed` and `stepCanceled` never occur.
+/// `stepInProgress`, `stepFailed` and `stepCanceled` never occur. Each state's
+/// discriminant is its bit in the masks below, so the check on every call is
+/// one AND.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[repr(u8)]
 pub enum Phase {
     /// After fmi2Instantiate or fmi2Reset.
-    Instantiated,
+    Instantiated = INSTANTIATED,
     /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
-    InitializationMode,
+    InitializationMode = INIT,
     /// Ready for fmi2DoStep (`stepComplete`).
-    StepComplete,
+    StepComplete = STEP,
     /// After fmi2Terminate.
-    Terminated,
+    Terminated = TERMINATED,
     /// After a call returned fmi2Error.
-    Error,
+    Error = ERROR,
     /// After a panic: only fmi2FreeInstance is allowed.
-    Fatal,
+    Fatal = FATAL,
 }
 
 impl Phase {
     /// The bit of this phase in the masks below.
+    #[inline(always)]
     pub(crate) fn bit(self) -> u8 {
-        match self {
-            Phase::Instantiated => INSTANTIATED,
-            Phase::InitializationMode => INIT,
-            Phase::StepComplete => STEP,
-            Phase::Terminated => TERMINATED,
-            Phase::Error => ERROR,
-            Phase::Fatal => FATAL,
-        }
+        self as u8
     }
 
     /// The name used in messages, as the standard's state chart spells it.

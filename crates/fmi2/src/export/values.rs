@@ -5,9 +5,9 @@
 //! nothing.
 
 use super::args::{slice, slice_mut};
-use super::index::lookup;
+use super::index::{Slot, lookup, settable};
 use super::instance::{Instance, call};
-use super::phase::{READABLE, WRITABLE};
+use super::phase::{Phase, READABLE, WRITABLE};
 use crate::model::{BaseType, Causality, Kind, Model, Variable};
 use crate::types::*;
 
@@ -18,6 +18,21 @@ pub(crate) trait Scalar: Copy {
     fn to_value(self) -> Self::Value;
     fn from_value(v: Self::Value) -> Self;
     fn check<M: Model>(m: &M, var: &Variable, v: Self::Value) -> Result<(), String>;
+    /// The hot path of `check`: the range test on the slot's precomputed
+    /// bounds, and the model's own check only where it has one. Refusals take
+    /// `check` for their message.
+    #[inline(always)]
+    fn check_slot<M: Model>(m: &M, slot: &Slot, v: Self::Value) -> Result<(), String> {
+        if Self::in_range(slot, v) && !slot.model_check {
+            return Ok(());
+        }
+        match slot.var {
+            Some(var) => Self::check(m, var, v),
+            None => Err("no such variable".into()),
+        }
+    }
+    /// Whether `v` passes the declared range (and, for Real, is finite).
+    fn in_range(slot: &Slot, v: Self::Value) -> bool;
     fn set<M: Model>(m: &mut M, vr: u32, v: Self::Value);
     fn get<M: Model>(m: &mut M, vr: u32) -> Self::Value;
     /// The value of the independent variable (only Real variables can be one).
@@ -39,6 +54,10 @@ impl Scalar for fmi2Real {
         }
         var.check_range(v)?;
         m.check_real(var.value_reference, v).map_err(|e| format!("'{}' = {v} refused: {e}", var.name))
+    }
+    #[inline(always)]
+    fn in_range(slot: &Slot, v: f64) -> bool {
+        slot.lo <= v && v <= slot.hi
     }
     fn set<M: Model>(m: &mut M, vr: u32, v: f64) {
         m.set_real(vr, v)
@@ -73,6 +92,10 @@ impl Scalar for fmi2Integer {
         }
         m.check_integer(var.value_reference, v).map_err(|e| format!("'{}' = {v} refused: {e}", var.name))
     }
+    #[inline(always)]
+    fn in_range(slot: &Slot, v: i32) -> bool {
+        slot.lo <= v as f64 && v as f64 <= slot.hi
+    }
     fn set<M: Model>(m: &mut M, vr: u32, v: i32) {
         m.set_integer(vr, v)
     }
@@ -101,6 +124,10 @@ impl Scalar for CBool {
     fn check<M: Model>(_: &M, _: &Variable, _: bool) -> Result<(), String> {
         Ok(())
     }
+    #[inline(always)]
+    fn in_range(_: &Slot, _: bool) -> bool {
+        true
+    }
     fn set<M: Model>(m: &mut M, vr: u32, v: bool) {
         m.set_boolean(vr, v)
     }
@@ -126,8 +153,11 @@ unsafe fn get_values<M: Model, S: Scalar>(
         // SAFETY: as above, for the output array.
         let out = unsafe { slice_mut(value, nvr, "the value array")? };
         for (r, o) in vrs.iter().zip(out.iter_mut()) {
-            let var = lookup::<M>(&this.index, S::BASE, *r)?;
-            *o = if var.causality == Causality::Independent {
+            let independent = match this.index.slot(S::BASE, *r) {
+                Some(slot) => slot.independent,
+                None => this.index.slot_slow::<M>(S::BASE, *r)?.independent,
+            };
+            *o = if independent {
                 S::from_value(S::independent(this.time))
             } else {
                 S::from_value(S::get(&mut this.model, *r))
@@ -156,18 +186,42 @@ unsafe fn set_values<M: Model, S: Scalar>(
             format!("{function}({})", pairs.join(", "))
         });
         // Check everything before changing anything, so a refused call changes nothing.
+        let phase = this.phase.bit();
+        let mut parameters = false;
         for (r, v) in vrs.iter().zip(vals) {
-            let var = lookup::<M>(&this.index, S::BASE, *r)?;
-            this.index.may_set(S::BASE, *r, var, this.phase)?;
-            S::check(&this.model, var, v.to_value())?;
+            let far;
+            let slot = match this.index.slot(S::BASE, *r) {
+                Some(slot) => slot,
+                None => {
+                    far = this.index.slot_slow::<M>(S::BASE, *r)?;
+                    &far
+                }
+            };
+            if slot.settable_in & phase == 0 {
+                return Err(not_settable(slot, this.phase));
+            }
+            S::check_slot(&this.model, slot, v.to_value())?;
+            parameters |= slot.parameter;
         }
         for (r, v) in vrs.iter().zip(vals) {
             S::set(&mut this.model, *r, v.to_value());
+        }
+        if parameters {
+            this.step_checked = None;
         }
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
     unsafe { call::<M>(c, function, WRITABLE, body) }
+}
+
+#[cold]
+#[inline(never)]
+fn not_settable(slot: &Slot, phase: Phase) -> String {
+    match slot.var {
+        Some(var) => settable(var, phase).err().unwrap_or_default(),
+        None => "no such variable".into(),
+    }
 }
 
 /// `fmi2GetReal`.

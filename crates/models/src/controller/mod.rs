@@ -333,9 +333,11 @@ impl Weights {
     }
 }
 
-/// Everything one evaluation of the law produces, including what the tuning needs.
+/// One evaluation of the law at a sample: the outputs δ_c(t_k) … and what
+/// the step after the sample needs (the tuning's kernel values, errors and
+/// filter state), so that a sample is computed once for both.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-struct Evaluation {
+pub struct Evaluation {
     out: ControllerOutputs,
     x: [f64; 2],
     /// φ of the paper's two support vectors (unused with the dictionary).
@@ -349,6 +351,13 @@ struct Evaluation {
     chi: [f64; 2],
     /// Law 4: the unfiltered yaw-rate command r_c⁰ = r_d + λe.
     r_c0: f64,
+}
+
+impl Evaluation {
+    /// δ_c(t_k) and the monitoring signals of this sample.
+    pub fn outputs(&self) -> &ControllerOutputs {
+        &self.out
+    }
 }
 
 /// Whether every value is finite (one plain loop per slice: chaining the
@@ -420,8 +429,10 @@ impl CourseController {
         (terms, phi2)
     }
 
-    /// The law's evaluation at the inputs of t_k: one function per law.
-    fn evaluate(&self, inp: &ControllerInputs) -> Evaluation {
+    /// The law's evaluation at the inputs of t_k (one function per law):
+    /// pass it to [`CourseController::advance`] to step without computing
+    /// the sample again.
+    pub fn evaluate(&self, inp: &ControllerInputs) -> Evaluation {
         let law = self.params.law;
         match law {
             Law::SvmL2 => self.evaluate_paper_law(inp, laws::svm_l2),
@@ -581,6 +592,15 @@ impl CourseController {
     /// The parameters must have passed `validate()`: they are not re-checked
     /// on this hot path (an invalid one shows up as a refused non-finite state).
     pub fn step(&mut self, inp: &ControllerInputs, ts: f64) -> Result<(), String> {
+        let ev = self.evaluate(inp);
+        self.advance(inp, &ev, ts)
+    }
+
+    /// [`CourseController::step`] with the sample's evaluation already made:
+    /// `ev` must be `self.evaluate(inp)` of the controller as it is now (the
+    /// caller caches it between reading the outputs and stepping).
+    pub fn advance(&mut self, inp: &ControllerInputs, ev: &Evaluation, ts: f64) -> Result<(), String> {
+        debug_assert_eq!(*ev, self.evaluate(inp), "advance needs the evaluation of this sample");
         if !ts.is_finite() || ts <= 0.0 {
             return Err(format!("sample time ts = {ts} must be finite and > 0"));
         }
@@ -600,16 +620,15 @@ impl CourseController {
                 return Err(format!("input {name} = {v} is not finite"));
             }
         }
-        let ev = self.evaluate(inp);
         let p = &self.params;
         // The tuning works on a copy of the weights in use (2, or 25 with the
         // dictionary), so that a refused step leaves the controller as it was.
         let (h1, h2) = if p.svm_dictionary {
             let phi = self.dictionary_kernels(ev.kernel_at[0], ev.kernel_at[1]);
-            let (h1, h2) = self.tuned(&ev, ts, &self.h1, &self.h2, &phi);
+            let (h1, h2) = self.tuned(ev, ts, &self.h1, &self.h2, &phi);
             (Weights::Dictionary(h1), Weights::Dictionary(h2))
         } else {
-            let (h1, h2) = self.tuned(&ev, ts, &[self.h1[0], self.h1[1]], &[self.h2[0], self.h2[1]], &ev.phi2);
+            let (h1, h2) = self.tuned(ev, ts, &[self.h1[0], self.h1[1]], &[self.h2[0], self.h2[1]], &ev.phi2);
             (Weights::Paper(h1), Weights::Paper(h2))
         };
         let history = if self.started { [ev.x, self.history[0]] } else { [ev.x, ev.x] };

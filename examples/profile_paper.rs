@@ -1,0 +1,48 @@
+//! One or more runs of the paper scenario, in-process or through the FMUs,
+//! for instruction-count profiles (BENCHMARKS.md, "Profile"):
+//!
+//! ```text
+//! valgrind --tool=callgrind target/release/examples/profile_paper fmi 3
+//! ```
+//!
+//! The difference between the counts of `N` and `N + k` runs is the cost of
+//! k runs without the one-off setup (loading, instantiation).
+
+use std::process::ExitCode;
+
+use helmsman::master::{FmuCache, System, default_fmu_dir};
+use helmsman::scenario::Scenario;
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let mode = args.next().unwrap_or_default();
+    let runs: usize = match args.next().map(|s| s.parse()) {
+        None => 1,
+        Some(Ok(n)) => n,
+        Some(Err(e)) => {
+            eprintln!("profile_paper: the run count: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let result = match mode.as_str() {
+        "inprocess" => (0..runs).try_for_each(|_| {
+            models::simulate(&models::ClosedLoopScenario::paper(), |_| {}).map(|_| ()).map_err(|e| anyhow::anyhow!(e))
+        }),
+        "fmi" => (|| {
+            let mut cache = FmuCache::new(default_fmu_dir());
+            let mut sys = System::new(&Scenario::paper(), &mut cache, &[])?;
+            (0..runs).try_for_each(|_| sys.run(&[], |_, _| {}).map(|_| ()))
+        })(),
+        _ => {
+            eprintln!("usage: profile_paper inprocess|fmi [RUNS]");
+            return ExitCode::FAILURE;
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("profile_paper: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
