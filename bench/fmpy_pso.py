@@ -66,10 +66,17 @@ class Tuner:
         self.runs = 0
         self._instantiate()
 
-    def _instantiate(self):
+    def _free(self):
+        # Each run ends terminated, and a refused one in the error state: free
+        # without fmi2Terminate, which neither state allows.
         if self.loop is not None:
-            self.loop.close()
+            for u in self.loop.units.values():
+                u.slave.freeInstance()
+            self.loop.units = {}
         self.loop = None
+
+    def _instantiate(self):
+        self._free()
         # ClosedLoop initializes with the FMUs' defaults; every run resets first, this one too.
         self.loop = paper_scenario_fmpy.ClosedLoop(self.fmu_dir, 1, T_END, unzip_dirs=self.unzip_dirs,
                                                    names="pso_")
@@ -114,9 +121,7 @@ class Tuner:
         return value if math.isfinite(value) else math.inf
 
     def close(self):
-        if self.loop is not None:
-            self.loop.close()
-        self.loop = None
+        self._free()
         for d in self.unzip_dirs.values():
             shutil.rmtree(d, ignore_errors=True)
 

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
-# Performance comparison of issue 7, in ONE run: builds in release, runs
-# `helmsman bench --json` (Rust in-process vs FMI closed loop, per-call costs,
-# PSO 20×20) and the Python peers (pure-Python reference + its PSO, pythonfmu
-# NomotoShip vs ours through fmpy, fmpy master vs Rust master), and writes
-# BENCHMARKS.md. Not part of the test command; it asserts no timing.
+# Performance comparison of issues 7 and 17, in ONE run: builds in release,
+# runs `helmsman bench --json` (Rust in-process vs FMI closed loop, per-call
+# costs, PSO 20×20) and the Python peers (pure-Python reference + its PSO,
+# pythonfmu NomotoShip vs ours through fmpy, fmpy master vs Rust master, fmpy
+# inside a Python PSO), and writes BENCHMARKS.md, keeping its hand-written
+# sections. Not part of the test command; it asserts no timing.
 #
 #   scripts/bench.sh
 #
-# HELMSMAN_BENCH_PY_EVALUATIONS=N times only N of the Python PSO's 420
-# evaluations and extrapolates (labelled so in BENCHMARKS.md).
+# HELMSMAN_BENCH_PY_EVALUATIONS=N times only N of the pure-Python PSO's 420
+# evaluations and extrapolates (labelled so in BENCHMARKS.md);
+# HELMSMAN_BENCH_FMPY_PSO_EVALUATIONS=N (default 40, ~0.23 s each) does the
+# same for fmpy inside a Python PSO (420 = all of them, ~100 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=target/bench
@@ -29,13 +32,16 @@ py_args=()
 if [ -n "${HELMSMAN_BENCH_PY_EVALUATIONS:-}" ]; then
   py_args=(--evaluations "$HELMSMAN_BENCH_PY_EVALUATIONS")
 fi
+fmpy_pso_evaluations=${HELMSMAN_BENCH_FMPY_PSO_EVALUATIONS:-40}
 commands=(
   "cargo build --release --locked"
   ".venv/bin/pythonfmu build -f bench/pythonfmu_ship/NomotoShip.py -d $out/pythonfmu"
   "target/release/helmsman bench --json > $out/helmsman.json"
   ".venv/bin/python bench/python_reference.py --json $out/python_reference.json ${py_args[*]}"
   ".venv/bin/python bench/fmpy_peers.py --json $out/fmpy_peers.json"
-  ".venv/bin/python bench/report.py --dir $out > BENCHMARKS.md"
+  "target/release/helmsman tune --seed 7 --out $out/tune.json   # untimed, for the agreement check"
+  ".venv/bin/python bench/fmpy_pso.py --json $out/fmpy_pso.json --rust-tune $out/tune.json --pso-evaluations $fmpy_pso_evaluations"
+  ".venv/bin/python bench/report.py --dir $out --keep BENCHMARKS.md > $out/BENCHMARKS.md && mv $out/BENCHMARKS.md ."
 )
 
 .venv/bin/pythonfmu build -f bench/pythonfmu_ship/NomotoShip.py -d "$out/pythonfmu" > /dev/null
@@ -49,6 +55,11 @@ echo "== bench/python_reference.py" >&2
 note_others "fmpy_peers"
 echo "== bench/fmpy_peers.py" >&2
 .venv/bin/python bench/fmpy_peers.py --json "$out/fmpy_peers.json" > /dev/null
+target/release/helmsman tune --seed 7 --out "$out/tune.json" > /dev/null
+note_others "fmpy_pso"
+echo "== bench/fmpy_pso.py ($fmpy_pso_evaluations of 420 evaluations)" >&2
+.venv/bin/python bench/fmpy_pso.py --json "$out/fmpy_pso.json" --rust-tune "$out/tune.json" \
+  --pso-evaluations "$fmpy_pso_evaluations" > /dev/null
 note_others "end"
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 
@@ -69,5 +80,7 @@ with open(sys.argv[1], "w") as f:
         "commands": ["scripts/bench.sh   # runs:"] + ["  " + c for c in sys.argv[2:]],
     }, f, indent=2)
 EOF
-.venv/bin/python bench/report.py --dir "$out" > BENCHMARKS.md
+# Written aside first: the shell would empty BENCHMARKS.md before --keep reads it.
+.venv/bin/python bench/report.py --dir "$out" --keep BENCHMARKS.md > "$out/BENCHMARKS.md"
+mv "$out/BENCHMARKS.md" BENCHMARKS.md
 echo "wrote BENCHMARKS.md" >&2
