@@ -277,10 +277,12 @@ def main():
 
     w("## Notes\n")
     if fpso is not None:
+        how = ("Its 420-run figure is a linear extrapolation of the timed evaluations" if fpso["pso_extrapolated"]
+               else "All 420 evaluations were timed")
         w(f"- **fmpy inside a Python PSO** is the tuning peer a user would write: the same PSO as the "
           f"pure-Python reference, whose fitness runs our three FMUs through fmpy's FMU2Slave with the master of "
           f"`examples/paper_scenario_fmpy.py`, the instances made once and reset for every evaluation. "
-          f"{'Its 420-run figure is a linear extrapolation of the timed evaluations' if fpso['pso_extrapolated'] else 'All 420 evaluations were timed'} "
+          f"{how} "
           f"({ms(fpso['pso_per_evaluation_s'])} each, {sec(fpso['pso_measured_cpu_s'])} CPU for "
           f"{sec(fpso['pso_measured_s'])} wall); extracting and instantiating the FMUs "
           f"({ms(fpso['setup_s'])}) is outside it, whereas `tune_20x20_s` includes ours. "
