@@ -63,7 +63,6 @@ class Tuner:
         self.unzip_dirs = {m: extract(os.path.join(fmu_dir, m + ".fmu")) for m in MODELS}
         self.loop = None
         self.refused = 0
-        self.runs = 0
         self._instantiate()
 
     def _free(self):
@@ -107,7 +106,6 @@ class Tuner:
             loop.step(t, H)
         for u in loop.units.values():
             u.slave.terminate()
-        self.runs += 1
         return paper_scenario_fmpy.metrics(samples, H)["yaw_rate_rmse"]
 
     def fitness(self, position):
