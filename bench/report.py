@@ -80,6 +80,7 @@ def status(ok):
 
 # Headings this script writes; any other `## ` section of a kept file is hand-written.
 GENERATED = ("# Benchmarks", "## Machine and versions", "## Commands", "## Results",
+             "## Profile: instructions of one paper-scenario run (callgrind)",
              "## Checks made in the same run", "## Notes")
 
 # Keys of `helmsman bench --json` with a row of their own (the rest go to "other figures").
@@ -313,6 +314,11 @@ def main():
         w("  Other developers' work (builds, tests, fuzzers) was running on this 2-core machine during "
           "the measurements, so the figures are pessimistic: noisier and slower than on a quiet machine, "
           "the 2-thread PSO most of all.")
+    profile = os.path.join(args.dir, "profile.md")
+    if os.path.exists(profile):
+        with open(profile) as f:
+            w("")
+            w(f.read().rstrip())
     for section in keep:
         w("")
         w(section.rstrip())

@@ -26,7 +26,7 @@ seen=()
 note_others() { seen+=("$1|$(cut -d' ' -f1 /proc/loadavg)|$(busy)"); }
 
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
-cargo build --release --locked
+cargo build --release --locked --bins --example profile_paper
 
 py_args=()
 if [ -n "${HELMSMAN_BENCH_PY_EVALUATIONS:-}" ]; then
@@ -34,13 +34,14 @@ if [ -n "${HELMSMAN_BENCH_PY_EVALUATIONS:-}" ]; then
 fi
 fmpy_pso_evaluations=${HELMSMAN_BENCH_FMPY_PSO_EVALUATIONS:-40}
 commands=(
-  "cargo build --release --locked"
+  "cargo build --release --locked --bins --example profile_paper"
   ".venv/bin/pythonfmu build -f bench/pythonfmu_ship/NomotoShip.py -d $out/pythonfmu"
   "target/release/helmsman bench --json > $out/helmsman.json"
   ".venv/bin/python bench/python_reference.py --json $out/python_reference.json ${py_args[*]}"
   ".venv/bin/python bench/fmpy_peers.py --json $out/fmpy_peers.json"
   "target/release/helmsman tune --seed 7 --out $out/tune.json   # untimed, for the agreement check"
   ".venv/bin/python bench/fmpy_pso.py --json $out/fmpy_pso.json --rust-tune $out/tune.json --pso-evaluations $fmpy_pso_evaluations"
+  ".venv/bin/python bench/profile.py > $out/profile.md"
   ".venv/bin/python bench/report.py --dir $out --keep BENCHMARKS.md > $out/BENCHMARKS.md && mv $out/BENCHMARKS.md ."
 )
 
@@ -60,6 +61,9 @@ note_others "fmpy_pso"
 echo "== bench/fmpy_pso.py ($fmpy_pso_evaluations of 420 evaluations)" >&2
 .venv/bin/python bench/fmpy_pso.py --json "$out/fmpy_pso.json" --rust-tune "$out/tune.json" \
   --pso-evaluations "$fmpy_pso_evaluations" > /dev/null
+note_others "profile"
+echo "== bench/profile.py (callgrind)" >&2
+.venv/bin/python bench/profile.py > "$out/profile.md"
 note_others "end"
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 
