@@ -2,7 +2,9 @@
 //! as `target/fmu/<Model>.fmu` (modelDescription.xml generated from the model's
 //! variable table, one binary per platform — `binaries/linux64/<id>.so` and,
 //! when the mingw-w64 cross toolchain is installed, `binaries/win64/<id>.dll` —
-//! and documentation/index.html).
+//! and documentation/index.html), and as its FMI 3.0 twin
+//! `target/fmu/fmi3/<Model>.fmu` (the FMI 3.0 modelDescription, the same
+//! libraries under `binaries/x86_64-linux/` and `binaries/x86_64-windows/`).
 //!
 //! A build script runs before its own crate compiles, so the cdylibs are built by
 //! a second cargo with its own target dir (sharing the outer one deadlocks on its
@@ -125,6 +127,8 @@ fn run() -> Result<(), String> {
     .run()?;
 
     fs::create_dir_all(&fmu_dir).map_err(|e| format!("cannot create {}: {e}", fmu_dir.display()))?;
+    let fmu3_dir = fmu_dir.join("fmi3");
+    fs::create_dir_all(&fmu3_dir).map_err(|e| format!("cannot create {}: {e}", fmu3_dir.display()))?;
     for (_, id) in fmus() {
         let info = fmu_interface::all()
             .into_iter()
@@ -132,6 +136,9 @@ fn run() -> Result<(), String> {
             .ok_or_else(|| format!("no model table for {id}"))?;
         let binaries = package::read_binaries(id, &platforms, &build_dir)?;
         package::write_if_changed(&fmu_dir.join(format!("{id}.fmu")), &package::fmu_archive(info, &binaries)?)?;
+        // The FMI 3.0 twin: the same libraries (they export both versions).
+        let fmu3 = package::fmu_archive3(info, &platforms, &binaries)?;
+        package::write_if_changed(&fmu3_dir.join(format!("{id}.fmu")), &fmu3)?;
         // OSP-IS: libcosim looks for <modelName>_OspModelDescription.xml beside the .fmu.
         let osp = format!("{id}_OspModelDescription.xml");
         let src = manifest_dir.join("examples/osp").join(&osp);

@@ -32,20 +32,22 @@ pub struct Platform {
     pub triple: String,
     /// The FMI 2.0 folder under `binaries/`.
     pub folder: &'static str,
+    /// The FMI 3.0 folder under `binaries/` (`<arch>-<sys>`).
+    pub folder3: &'static str,
     windows: bool,
 }
 
 impl Platform {
     /// The platform of a Rust target triple, if FMI 2.0 names one for it.
     pub fn of(triple: &str) -> Option<Platform> {
-        let (folder, windows) = match triple {
-            t if t.starts_with("x86_64-") && t.contains("-linux-") => ("linux64", false),
-            t if t.starts_with("i686-") && t.contains("-linux-") => ("linux32", false),
-            t if t.starts_with("x86_64-") && t.contains("-windows-") => ("win64", true),
-            t if t.starts_with("i686-") && t.contains("-windows-") => ("win32", true),
+        let (folder, folder3, windows) = match triple {
+            t if t.starts_with("x86_64-") && t.contains("-linux-") => ("linux64", "x86_64-linux", false),
+            t if t.starts_with("i686-") && t.contains("-linux-") => ("linux32", "x86-linux", false),
+            t if t.starts_with("x86_64-") && t.contains("-windows-") => ("win64", "x86_64-windows", true),
+            t if t.starts_with("i686-") && t.contains("-windows-") => ("win32", "x86-windows", true),
             _ => return None,
         };
-        Some(Platform { triple: triple.to_string(), folder, windows })
+        Some(Platform { triple: triple.to_string(), folder, folder3, windows })
     }
 
     /// The file cargo writes for the cdylib named `id` (mingw: no `lib` prefix).
@@ -56,6 +58,11 @@ impl Platform {
     /// The archive entry of that library: `binaries/<folder>/<id>.<so|dll>`.
     pub fn archive_entry(&self, id: &str) -> String {
         format!("binaries/{}/{id}.{}", self.folder, if self.windows { "dll" } else { "so" })
+    }
+
+    /// The FMI 3.0 archive entry of that library: `binaries/<arch>-<sys>/<id>.<so|dll>`.
+    pub fn archive_entry3(&self, id: &str) -> String {
+        format!("binaries/{}/{id}.{}", self.folder3, if self.windows { "dll" } else { "so" })
     }
 
     /// Where the nested build leaves the libraries of this platform.
@@ -295,6 +302,25 @@ pub fn fmu_archive(info: &'static fmi2::ModelInfo, binaries: &[(String, Vec<u8>)
     let html = fmi2::describe::documentation(info);
     let mut files: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
     files.extend(binaries.iter().map(|(name, data)| (name.clone(), data.as_slice())));
+    files.push(("documentation/index.html".into(), html.as_bytes()));
+    zip_files(&files)
+}
+
+/// The FMI 3.0 `.fmu` archive of a model: its FMI 3.0 modelDescription.xml,
+/// the very same libraries as the FMI 2.0 archive (they export both
+/// versions' functions) under the FMI 3.0 platform folders, and the
+/// documentation. `binaries` are as [`read_binaries`] returns them.
+pub fn fmu_archive3(
+    info: &'static fmi2::ModelInfo,
+    platforms: &[Platform],
+    binaries: &[(String, Vec<u8>)],
+) -> Result<Vec<u8>, String> {
+    let xml = fmi2::describe::model_description_fmi3(info)?;
+    let html = fmi2::describe::documentation_fmi3(info);
+    let mut files: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
+    for (p, (_, data)) in platforms.iter().zip(binaries) {
+        files.push((p.archive_entry3(info.model_identifier), data.as_slice()));
+    }
     files.push(("documentation/index.html".into(), html.as_bytes()));
     zip_files(&files)
 }

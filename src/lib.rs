@@ -25,6 +25,11 @@ pub mod fmus {
         ALL.iter().find(|(id, _)| *id == model_identifier).map(|(_, p)| PathBuf::from(p))
     }
 
+    /// The FMI 3.0 `.fmu` of a model identifier: `target/fmu/fmi3/<Model>.fmu`.
+    pub fn path3(model_identifier: &str) -> Option<PathBuf> {
+        path(model_identifier).map(|_| dir().join("fmi3").join(format!("{model_identifier}.fmu")))
+    }
+
     /// The folder holding them (`target/fmu`).
     pub fn dir() -> PathBuf {
         PathBuf::from(ALL[0].1).parent().map(PathBuf::from).unwrap_or_default()

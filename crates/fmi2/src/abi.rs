@@ -4,7 +4,7 @@
 //!
 //! # How both sides are held to the standard
 //!
-//! One declaration per function, in the `fmi2_abi!` table below, generates
+//! One declaration per function, in the `abi_table!` table below, generates
 //!
 //! 1. the Rust function-pointer type (e.g. [`DoStep`]);
 //! 2. the C prototype ([`SIGNATURES`]), spelled from the *same tokens* by a
@@ -78,13 +78,24 @@ macro_rules! c_type {
     (fmi2StatusKindC) => {
         "fmi2StatusKind"
     };
+    (fmi3StatusC) => {
+        "fmi3Status"
+    };
+    (fmi3DependencyKindC) => {
+        "fmi3DependencyKind"
+    };
+    (fmi3IntervalQualifierC) => {
+        "fmi3IntervalQualifier"
+    };
     ($t:ident) => {
         stringify!($t)
     };
 }
 
-macro_rules! fmi2_abi {
-    ($(
+/// The table of one standard's functions: each function-pointer type, the
+/// C prototypes ([`SIGNATURES`]) and [`Functions`]; `abi3.rs` uses it for FMI 3.0.
+macro_rules! abi_table {
+    ($what:literal; $(
         $(#[$doc:meta])*
         $name:ident: $alias:ident = fn($($(* $q:tt)? $arg:ident),* $(,)?) $(-> $ret:ident)?;
     )*) => {
@@ -93,17 +104,16 @@ macro_rules! fmi2_abi {
             pub type $alias = unsafe extern "C" fn($($(* $q)? $arg),*) $(-> $ret)?;
         )*
 
-        /// The C prototypes of the 34 functions, in the order of the standard.
+        #[doc = concat!("The C prototypes of the ", $what, ", in the order of the standard.")]
         pub const SIGNATURES: &[Signature] = &[$(
             Signature {
                 name: stringify!($name),
-                c_return: fmi2_abi!(@ret $($ret)?),
+                c_return: abi_table!(@ret $($ret)?),
                 c_params: &[$(c_type!($(* $q)? $arg)),*],
             },
         )*];
 
-        /// Every FMI 2.0 common and Co-Simulation function of one library, each
-        /// as its type above.
+        #[doc = concat!("The ", $what, " of one library, each as its type above.")]
         #[derive(Clone, Copy, Debug)]
         pub struct Functions {
             $(
@@ -148,7 +158,8 @@ macro_rules! fmi2_abi {
     (@ret) => { "void" };
 }
 
-fmi2_abi! {
+abi_table! {
+    "34 FMI 2.0 common and Co-Simulation functions";
     /// `const char* fmi2GetTypesPlatform(void)`.
     fmi2GetTypesPlatform: GetTypesPlatform = fn() -> fmi2String;
     /// `const char* fmi2GetVersion(void)`.

@@ -210,11 +210,13 @@ fn type_attributes(v: &Variable) -> (&'static str, Vec<(&'static str, String)>) 
     (name, a)
 }
 
-/// `<LogCategories>` and `<DefaultExperiment>`: the same in FMI 2.0 and 3.0.
-fn categories_and_experiment(w: &mut Xml, info: &ModelInfo) {
+/// `<LogCategories>` and `<DefaultExperiment>`: the same in FMI 2.0 and 3.0
+/// but for the status names in the descriptions.
+fn categories_and_experiment(w: &mut Xml, info: &ModelInfo, fmi3: bool) {
     w.start("LogCategories", &[]);
     for (name, description) in LOG_CATEGORIES {
-        w.empty("Category", &[("name", name.into()), ("description", description.into())]);
+        let description = if fmi3 { description.replace("fmi2", "fmi3") } else { description.into() };
+        w.empty("Category", &[("name", name.into()), ("description", description)]);
     }
     w.end("LogCategories");
     let de = info.default_experiment;
@@ -287,7 +289,7 @@ fn write(info: &ModelInfo, guid: Option<&str>) -> String {
         ],
     );
     unit_definitions(&mut w, info);
-    categories_and_experiment(&mut w, info);
+    categories_and_experiment(&mut w, info, false);
     w.start("ModelVariables", &[]);
     for (i, v) in info.variables.iter().enumerate() {
         w.comment(&format!(" index {} ", i + 1));
@@ -385,7 +387,7 @@ fn write_fmi3(info: &ModelInfo, token: Option<&str>) -> String {
         ],
     );
     unit_definitions(&mut w, info);
-    categories_and_experiment(&mut w, info);
+    categories_and_experiment(&mut w, info, true);
     w.start("ModelVariables", &[]);
     for v in info.variables {
         let (fmi2_element, attrs) = type_attributes(v);
@@ -434,6 +436,16 @@ fn fmt_start(v: &Variable) -> String {
 
 /// `documentation/index.html`: the model's own text followed by the variable table.
 pub fn documentation(info: &ModelInfo) -> String {
+    page(info, "FMI 2.0 Co-Simulation, GUID", &guid(info))
+}
+
+/// The documentation page of the FMI 3.0 archive (FMI 3.0 type names aside,
+/// the same table: Real is Float64, Integer is Int32).
+pub fn documentation_fmi3(info: &ModelInfo) -> String {
+    page(info, "FMI 3.0 Co-Simulation, instantiationToken", &instantiation_token(info))
+}
+
+fn page(info: &ModelInfo, identity: &str, id: &str) -> String {
     let mut rows = String::new();
     for v in info.variables {
         let unit = match v.kind {
@@ -474,7 +486,7 @@ code, pre {{ background: #f4f4f4; }}
 <p>{desc}</p>
 {doc}
 <h2>Variables</h2>
-<p>All angles are in radians (display unit degrees); the FMU is FMI 2.0 Co-Simulation, GUID <code>{guid}</code>.</p>
+<p>All angles are in radians (display unit degrees); the FMU is {identity} <code>{guid}</code>.</p>
 <table>
 <tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>
 {rows}</table>
@@ -487,7 +499,8 @@ code, pre {{ background: #f4f4f4; }}
         id = escape(info.model_identifier),
         desc = escape(info.description),
         doc = info.documentation,
-        guid = guid(info),
+        guid = id,
+        identity = identity,
         rows = rows,
         start = info.default_experiment.start_time,
         stop = info.default_experiment.stop_time,

@@ -4,8 +4,11 @@
 //! and an importer. Every `unsafe` of the project's shipped code lives in this
 //! crate.
 
+#[macro_use]
 pub mod abi;
+pub mod abi3;
 pub mod types;
+pub mod types3;
 
 pub mod declare;
 pub mod export;

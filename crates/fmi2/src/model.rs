@@ -408,6 +408,12 @@ impl ModelInfo {
         crate::describe::guid(self)
     }
 
+    /// The FMI 3.0 `instantiationToken`, derived like the GUID from the FMI
+    /// 3.0 modelDescription ([`crate::describe::instantiation_token`]).
+    pub fn instantiation_token(&self) -> String {
+        crate::describe::instantiation_token(self)
+    }
+
     /// Checks the table for the mistakes the standard forbids; used by tests and
     /// by the writer so that a bad table never becomes an FMU.
     pub fn check(&self) -> Result<(), String> {

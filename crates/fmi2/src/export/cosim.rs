@@ -61,29 +61,36 @@ pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component, nvr: usize
 pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| format!("fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
-        if !t.is_finite() {
-            return Err(format!("currentCommunicationPoint {t} is not finite"));
-        }
-        if !(h.is_finite() && h > 0.0) {
-            return Err(format!("communicationStepSize {h} must be finite and > 0"));
-        }
-        if (t - this.time).abs() > time_tolerance(this.time) {
-            return Err(format!(
-                "currentCommunicationPoint {t} is not the instance time {} (difference {:e} s)",
-                this.time,
-                t - this.time
-            ));
-        }
-        if !(t + h).is_finite() {
-            return Err(format!("the step to {t} + {h} leaves the range of time"));
-        }
-        this.model.check_step(h)?;
-        this.model.do_step(t, h)?;
-        this.time = t + h;
+        step(this, t, h)?;
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
     unsafe { call::<M>(c, "fmi2DoStep", STEP, body) }
+}
+
+/// One communication step from `t` by `h`, with every check of `fmi2DoStep`
+/// and `fmi3DoStep`: a refused step changes nothing.
+pub(crate) fn step<M: Model>(this: &mut Instance<M>, t: f64, h: f64) -> Result<(), String> {
+    if !t.is_finite() {
+        return Err(format!("currentCommunicationPoint {t} is not finite"));
+    }
+    if !(h.is_finite() && h > 0.0) {
+        return Err(format!("communicationStepSize {h} must be finite and > 0"));
+    }
+    if (t - this.time).abs() > time_tolerance(this.time) {
+        return Err(format!(
+            "currentCommunicationPoint {t} is not the instance time {} (difference {:e} s)",
+            this.time,
+            t - this.time
+        ));
+    }
+    if !(t + h).is_finite() {
+        return Err(format!("the step to {t} + {h} leaves the range of time"));
+    }
+    this.model.check_step(h)?;
+    this.model.do_step(t, h)?;
+    this.time = t + h;
+    Ok(())
 }
 
 /// `fmi2CancelStep`: steps are synchronous, so there is never one to cancel.

@@ -16,6 +16,7 @@ use super::state::Snapshot;
 use super::uri::resource_path;
 use crate::model::Model;
 use crate::types::*;
+use crate::types3::fmi3LogMessageCallback;
 
 /// An exported FMU instance; `fmi2Component` points to one.
 #[repr(C)]
@@ -32,7 +33,11 @@ pub struct Instance<M: Model> {
     pub(crate) name: CString,
     pub(crate) guid: String,
     pub(crate) logger: Option<fmi2CallbackLogger>,
+    /// The FMI 3.0 logger (FMI 3.0 instances only; `logger` is then None).
+    pub(crate) logger3: fmi3LogMessageCallback,
     pub(crate) env: fmi2ComponentEnvironment,
+    /// Made by `fmi3InstantiateCoSimulation`: answers the fmi3* functions only.
+    pub(crate) fmi3: bool,
     pub(crate) enabled: [bool; N_CATEGORIES],
     /// FMU states this instance handed out and has not freed: a pointer that is
     /// not in here is refused without being dereferenced.
@@ -51,9 +56,22 @@ const fn fnv1a(bytes: &[u8]) -> u64 {
     h
 }
 
-/// The tag of model `M`'s instances: a hash of its model identifier (never 0).
+/// The tag of model `M`'s FMI 2.0 instances: a hash of its model identifier (never 0).
 pub(crate) fn tag_of<M: Model>() -> u64 {
     const { fnv1a(M::INFO.model_identifier.as_bytes()) | 1 }
+}
+
+/// The tag of model `M`'s FMI 3.0 instances: another hash, so that an
+/// instance of one version handed to the other version's functions is refused.
+pub(crate) fn tag3_of<M: Model>() -> u64 {
+    const { fnv1a(M::INFO.model_identifier.as_bytes()) ^ 0xf3f3_0000_0000_0002 | 1 }
+}
+
+/// Whether a function of the C API is an FMI 3.0 one (by its name).
+#[inline(always)]
+pub(crate) const fn is_fmi3(function: &str) -> bool {
+    let b = function.as_bytes();
+    b.len() > 3 && b[3] == b'3'
 }
 
 /// What a body returns: a status, or the reason for refusing the call.
@@ -61,11 +79,13 @@ pub(crate) type CallResult = Result<fmi2Status, String>;
 
 /// Runs `body` on the instance behind `c` if the call is allowed in its current
 /// phase, turning refusals into fmi2Error with a logged message and panics into
-/// fmi2Fatal.
+/// fmi2Fatal. An `fmi3*` function accepts only FMI 3.0 instances, an `fmi2*`
+/// one only FMI 2.0 instances (the statuses 0–4 are the same in both).
 ///
 /// # Safety
-/// `c` must be NULL or a component returned by this FMU's `fmi2Instantiate` and
-/// not yet freed (the standard's precondition on every call).
+/// `c` must be NULL or a component returned by this FMU's `fmi2Instantiate`
+/// (or `fmi3InstantiateCoSimulation`) and not yet freed (the standard's
+/// precondition on every call).
 pub(crate) unsafe fn call<M: Model>(
     c: fmi2Component,
     function: &'static str,
@@ -78,7 +98,8 @@ pub(crate) unsafe fn call<M: Model>(
     let inst = c as *mut Instance<M>;
     // SAFETY: by the precondition `c` points to a live Instance of some model of
     // ours; `tag` is its first field (repr(C)), so reading it is sound for all.
-    if unsafe { (*inst).tag } != tag_of::<M>() {
+    let expected = if is_fmi3(function) { tag3_of::<M>() } else { tag_of::<M>() };
+    if unsafe { (*inst).tag } != expected {
         return fmi2Status::fmi2Error;
     }
     let outcome = catch_unwind(AssertUnwindSafe(|| {
@@ -88,8 +109,8 @@ pub(crate) unsafe fn call<M: Model>(
         if this.phase.bit() & allowed == 0 {
             let msg = format!(
                 "{function} is not allowed in state '{}' (allowed in: {})",
-                this.phase.name(),
-                phase_names(allowed)
+                this.phase.name_in(this.fmi3),
+                phase_names(allowed, this.fmi3)
             );
             this.log(fmi2Status::fmi2Error, Category::Error, || msg);
             if this.phase != Phase::Fatal {
@@ -168,7 +189,9 @@ pub unsafe fn instantiate<M: Model>(
             name: CString::new(name_ok.as_deref().unwrap_or("?")).unwrap_or_default(),
             guid: M::INFO.guid(),
             logger: cb.logger,
+            logger3: None,
             env: cb.componentEnvironment,
+            fmi3: false,
             enabled: initial_categories(logging_on != FMI2_FALSE),
             states: Vec::new(),
             index: VarIndex::new(M::INFO.variables),
@@ -246,6 +269,10 @@ unsafe fn report<M: Model>(addr: usize, message: &str) {
 pub(crate) const DOUBLE_FREE: &str = "fmi2FreeInstance: this instance was freed already; the call is ignored \
 (a second fmi2FreeInstance on the same component is undefined behaviour in FMI 2.0)";
 
+/// What a refused second `fmi3FreeInstance` logs.
+pub(crate) const DOUBLE_FREE3: &str = "fmi3FreeInstance: this instance was freed already; the call is ignored \
+(a second fmi3FreeInstance on the same instance is undefined behaviour in FMI 3.0)";
+
 /// `fmi2FreeInstance`. A pointer that is not a live instance of this model is
 /// refused without being read (see `registry.rs`); a second free of a
 /// recently freed instance is logged.
@@ -253,20 +280,29 @@ pub(crate) const DOUBLE_FREE: &str = "fmi2FreeInstance: this instance was freed 
 /// # Safety
 /// `c` must be NULL or a component of this FMU; it is invalid afterwards.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    // SAFETY: forwarded contract.
+    unsafe { free_tagged::<M>(c, tag_of::<M>(), "fmi2FreeInstance", DOUBLE_FREE) }
+}
+
+/// `fmi2FreeInstance` or `fmi3FreeInstance`, by the tag of the version's instances.
+///
+/// # Safety
+/// As for [`free_instance`].
+pub(crate) unsafe fn free_tagged<M: Model>(c: fmi2Component, tag: u64, function: &str, double_free: &str) {
     if c.is_null() {
         return;
     }
     // Everything inside catch_unwind: no panic (not even one in a model's Drop
     // when an evicted instance is released) may unwind into the caller.
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        if !registry::claim(c as usize, tag_of::<M>(), DOUBLE_FREE) {
+        if !registry::claim(c as usize, tag, double_free) {
             return;
         }
         let inst = c as *mut Instance<M>;
         // SAFETY: the registry confirmed a live Instance<M> and unregistered it,
         // so this is its only free; the standard forbids concurrent calls on it.
         let this = unsafe { &mut *inst };
-        this.trace(|| "fmi2FreeInstance".into());
+        this.trace(|| function.into());
         this.tag = 0;
         for s in this.states.drain(..) {
             // SAFETY: every pointer in `states` came from Box::into_raw and is freed once.
@@ -275,7 +311,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
         this.states = Vec::new();
         // SAFETY: the allocation came from Box::into_raw in `instantiate` and is
         // now owned by the quarantine alone, which releases it once.
-        unsafe { registry::hold(inst as usize, tag_of::<M>(), release::<M>, report::<M>) };
+        unsafe { registry::hold(inst as usize, tag, release::<M>, report::<M>) };
     }));
 }
 
@@ -310,7 +346,7 @@ pub unsafe fn inspect<M: Model>(c: fmi2Component) -> Inspection {
     Inspection {
         phase: this.phase,
         time: this.time,
-        logs_errors: this.logger.is_some() && this.enabled[Category::Error as usize],
+        logs_errors: (this.logger.is_some() || this.logger3.is_some()) && this.enabled[Category::Error as usize],
         state,
     }
 }

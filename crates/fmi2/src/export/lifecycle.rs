@@ -21,22 +21,32 @@ pub unsafe fn setup_experiment<M: Model>(
 ) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| format!("fmi2SetupExperiment(startTime={start_time}, stopTime={stop_time})"));
-        if !start_time.is_finite() {
-            return Err(format!("startTime {start_time} is not finite"));
-        }
-        let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
-        if let Some(s) = stop
-            && (!s.is_finite() || s < start_time)
-        {
-            return Err(format!("stopTime {s} is not a finite time after startTime {start_time}"));
-        }
-        this.start_time = start_time;
-        this.stop_time = stop;
-        this.time = start_time;
+        set_experiment(this, start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time))?;
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
     unsafe { call::<M>(c, "fmi2SetupExperiment", INSTANTIATED, body) }
+}
+
+/// Checks and takes the start and stop time (of `fmi2SetupExperiment` or
+/// `fmi3EnterInitializationMode`); nothing changes if they are refused.
+pub(crate) fn set_experiment<M: Model>(
+    this: &mut Instance<M>,
+    start_time: f64,
+    stop: Option<f64>,
+) -> Result<(), String> {
+    if !start_time.is_finite() {
+        return Err(format!("startTime {start_time} is not finite"));
+    }
+    if let Some(s) = stop
+        && (!s.is_finite() || s < start_time)
+    {
+        return Err(format!("stopTime {s} is not a finite time after startTime {start_time}"));
+    }
+    this.start_time = start_time;
+    this.stop_time = stop;
+    this.time = start_time;
+    Ok(())
 }
 
 /// `fmi2EnterInitializationMode`.
@@ -59,14 +69,23 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 /// # Safety
 /// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { exit_initialization_mode_as::<M>(c, "fmi2ExitInitializationMode") }
+}
+
+/// `fmi2ExitInitializationMode` or its FMI 3.0 twin (by `function`).
+///
+/// # Safety
+/// As for [`exit_initialization_mode`].
+pub unsafe fn exit_initialization_mode_as<M: Model>(c: fmi2Component, function: &'static str) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
-        this.trace(|| "fmi2ExitInitializationMode".into());
+        this.trace(|| function.into());
         this.model.exit_initialization(this.start_time)?;
         this.phase = Phase::StepComplete;
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2ExitInitializationMode", INIT, body) }
+    unsafe { call::<M>(c, function, INIT, body) }
 }
 
 /// `fmi2Terminate`.
@@ -74,13 +93,22 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 /// # Safety
 /// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { terminate_as::<M>(c, "fmi2Terminate") }
+}
+
+/// `fmi2Terminate` or its FMI 3.0 twin (by `function`).
+///
+/// # Safety
+/// As for [`terminate`].
+pub unsafe fn terminate_as<M: Model>(c: fmi2Component, function: &'static str) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
-        this.trace(|| "fmi2Terminate".into());
+        this.trace(|| function.into());
         this.phase = Phase::Terminated;
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2Terminate", STEP, body) }
+    unsafe { call::<M>(c, function, STEP, body) }
 }
 
 /// `fmi2Reset`.
@@ -88,8 +116,17 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
 /// # Safety
 /// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { reset_as::<M>(c, "fmi2Reset") }
+}
+
+/// `fmi2Reset` or its FMI 3.0 twin (by `function`).
+///
+/// # Safety
+/// As for [`reset`].
+pub unsafe fn reset_as<M: Model>(c: fmi2Component, function: &'static str) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
-        this.trace(|| "fmi2Reset".into());
+        this.trace(|| function.into());
         this.model = M::instantiate();
         this.phase = Phase::Instantiated;
         this.time = 0.0;
@@ -98,5 +135,5 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2Reset", ANY_BUT_FATAL, body) }
+    unsafe { call::<M>(c, function, ANY_BUT_FATAL, body) }
 }

@@ -13,6 +13,7 @@ use super::instance::{Instance, call};
 use super::phase::ANY_BUT_FATAL;
 use crate::model::Model;
 use crate::types::*;
+use crate::types3::fmi3StatusC;
 
 /// The log categories every FMU declares, with their descriptions.
 pub const LOG_CATEGORIES: [(&str, &str); 6] = [
@@ -75,7 +76,7 @@ impl<M: Model> Instance<M> {
     /// disabled category costs a load and a branch on the hot path.
     #[inline(always)]
     pub(crate) fn log(&self, status: fmi2Status, category: Category, message: impl FnOnce() -> String) {
-        if self.logger.is_some() && self.enabled[category as usize] {
+        if (self.logger.is_some() || self.logger3.is_some()) && self.enabled[category as usize] {
             self.emit(status, category, message());
         }
     }
@@ -83,11 +84,18 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn emit(&self, status: fmi2Status, category: Category, text: String) {
-        let Some(logger) = self.logger else { return };
         let text = text.replace('\0', " ");
         let Ok(text) = CString::new(text) else { return };
         let cat = LOG_CATEGORIES[category as usize].0;
         let Ok(cat) = CString::new(cat) else { return };
+        if let Some(logger3) = self.logger3 {
+            // SAFETY: the FMI 3.0 logger was supplied by the importer for this
+            // instance; both strings are NUL-terminated and outlive the call; the
+            // status values 0-4 are the same in FMI 2.0 and 3.0.
+            unsafe { logger3(self.env, status as fmi3StatusC, cat.as_ptr(), text.as_ptr()) };
+            return;
+        }
+        let Some(logger) = self.logger else { return };
         // SAFETY: the logger was supplied by the importer for this instance; every
         // argument is a valid NUL-terminated string that outlives the call, and the
         // format "%s" consumes exactly the one string argument passed.
@@ -110,8 +118,22 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { set_debug_logging_as::<M>(c, "fmi2SetDebugLogging", logging_on != FMI2_FALSE, n, categories) }
+}
+
+/// `fmi2SetDebugLogging` or `fmi3SetDebugLogging` (by `function`).
+///
+/// # Safety
+/// As for [`set_debug_logging`].
+pub unsafe fn set_debug_logging_as<M: Model>(
+    c: fmi2Component,
+    function: &'static str,
+    on: bool,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
-        let on = logging_on != FMI2_FALSE;
         // SAFETY: the master passes n category strings.
         let cats = unsafe { slice(categories, n, "the categories array")? };
         let mut names = Vec::with_capacity(cats.len());
@@ -120,11 +142,11 @@ pub unsafe fn set_debug_logging<M: Model>(
             names.push(unsafe { c_str(p, "a category")? });
         }
         this.enabled = switch_categories(this.enabled, on, &names)?;
-        this.trace(|| format!("fmi2SetDebugLogging(loggingOn={on}, {n} categories)"));
+        this.trace(|| format!("{function}(loggingOn={on}, {n} categories)"));
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2SetDebugLogging", ANY_BUT_FATAL, body) }
+    unsafe { call::<M>(c, function, ANY_BUT_FATAL, body) }
 }
 
 #[cfg(test)]

@@ -2,7 +2,9 @@
 //! each a one-line call into the generic layer and each checked by the
 //! compiler against its type in [`crate::abi`].
 
-/// Emits the 34 FMI 2.0 common and Co-Simulation functions for a [`Model`](crate::Model) type.
+/// Emits the 34 FMI 2.0 common and Co-Simulation functions for a [`Model`](crate::Model) type,
+/// and through [`export_fmu3!`](crate::export_fmu3) the 75 of FMI 3.0: one
+/// library serves both the FMI 2.0 and the FMI 3.0 archive.
 /// Use it once in a cdylib whose library name is the model identifier:
 ///
 /// ```ignore
@@ -357,5 +359,6 @@ macro_rules! export_fmu {
             }
             const _: $crate::abi::GetStringStatus = fmi2GetStringStatus;
         }
+        $crate::export_fmu3!($model);
     };
 }

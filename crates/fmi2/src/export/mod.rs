@@ -1,4 +1,5 @@
-//! The export layer: every FMI 2.0 common and Co-Simulation function for any
+//! The export layer: every FMI 2.0 common and Co-Simulation function, and
+//! every FMI 3.0 function (Co-Simulation supported, the rest refused), for any
 //! [`Model`](crate::Model), with the standard's state machine (§4.2.4), checks
 //! of every pointer and value, logging through the importer's callback, FMU
 //! state handling and no unwinding across the C boundary.
@@ -23,19 +24,23 @@
 //! | `values.rs` | `fmi2Get*`/`fmi2Set*` for the scalar types |
 //! | `lifecycle.rs` | setup, initialization, terminate, reset |
 //! | `cosim.rs` | `fmi2DoStep`, the status functions, the unsupported derivatives |
+//! | `fmi3.rs` | what FMI 3.0 adds or refuses; the rest of FMI 3.0 is the code above under fmi3 names |
 //! | `state.rs` | FMU states: ownership, snapshot, decoding and validation |
 //! | `framing.rs` | the serialized-state byte format and its CRC |
 //! | `uri.rs` | `fmuResourceLocation` → path, Unix and Windows |
 //! | `macros.rs` | `export_fmu!` |
+//! | `macros3.rs` | `export_fmu3!`, the 75 FMI 3.0 symbols (`export_fmu!` emits them too) |
 
 mod args;
 mod cosim;
+pub mod fmi3;
 pub mod framing;
 mod index;
 mod instance;
 mod lifecycle;
 mod logging;
 mod macros;
+mod macros3;
 mod phase;
 mod registry;
 mod state;
@@ -51,13 +56,17 @@ pub use cosim::{
     set_real_input_derivatives, status,
 };
 pub use instance::{Inspection, Instance, free_instance, get_types_platform, get_version, inspect, instantiate};
-pub use lifecycle::{enter_initialization_mode, exit_initialization_mode, reset, setup_experiment, terminate};
-pub use logging::{LOG_CATEGORIES, set_debug_logging};
+pub use lifecycle::{
+    enter_initialization_mode, exit_initialization_mode, exit_initialization_mode_as, reset, reset_as,
+    setup_experiment, terminate, terminate_as,
+};
+pub use logging::{LOG_CATEGORIES, set_debug_logging, set_debug_logging_as};
 pub use phase::Phase;
 pub use registry::{QUARANTINE, release_quarantine};
 pub use state::{
-    check_serialized, deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
-    serialized_fmu_state_size, set_fmu_state,
+    check_serialized, deserialize_fmu_state, deserialize_fmu_state_as, free_fmu_state, free_fmu_state_as,
+    get_fmu_state, get_fmu_state_as, serialize_fmu_state, serialize_fmu_state_as, serialized_fmu_state_size,
+    serialized_fmu_state_size_as, set_fmu_state, set_fmu_state_as,
 };
 pub use uri::resource_path;
 pub use values::{get_boolean, get_integer, get_real, get_string, set_boolean, set_integer, set_real, set_string};

@@ -35,6 +35,14 @@ impl Phase {
         }
     }
 
+    /// The name used in messages, as the chart of FMI 2.0 or (`fmi3`) 3.0 spells it.
+    pub(crate) fn name_in(self, fmi3: bool) -> &'static str {
+        match self {
+            Phase::StepComplete if fmi3 => "step mode",
+            p => p.name(),
+        }
+    }
+
     /// The name used in messages, as the standard's state chart spells it.
     pub(crate) fn name(self) -> &'static str {
         match self {
@@ -58,12 +66,13 @@ pub(crate) const ANY_BUT_FATAL: u8 = INSTANTIATED | INIT | STEP | TERMINATED | E
 pub(crate) const READABLE: u8 = INIT | STEP | TERMINATED | ERROR;
 pub(crate) const WRITABLE: u8 = INSTANTIATED | INIT | STEP;
 
-/// The names of the phases in `mask`, for "allowed in: …" messages.
-pub(crate) fn phase_names(mask: u8) -> String {
+/// The names of the phases in `mask`, for "allowed in: …" messages (as FMI
+/// 3.0 names them if `fmi3`).
+pub(crate) fn phase_names(mask: u8, fmi3: bool) -> String {
     let all = [
         (INSTANTIATED, "instantiated"),
         (INIT, "initialization mode"),
-        (STEP, "step complete"),
+        (STEP, if fmi3 { "step mode" } else { "step complete" }),
         (TERMINATED, "terminated"),
         (ERROR, "error"),
     ];
@@ -99,8 +108,10 @@ mod tests {
 
     #[test]
     fn names_of_masks() {
-        assert_eq!(phase_names(STEP | TERMINATED), "step complete, terminated");
-        assert!(phase_names(0).starts_with("none"));
+        assert_eq!(phase_names(STEP | TERMINATED, false), "step complete, terminated");
+        assert_eq!(phase_names(STEP | TERMINATED, true), "step mode, terminated");
+        assert!(phase_names(0, false).starts_with("none"));
+        assert_eq!(Phase::StepComplete.name_in(true), "step mode");
         assert_eq!(Phase::InitializationMode.name(), "initialization mode");
     }
 }

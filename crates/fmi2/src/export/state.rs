@@ -70,8 +70,21 @@ impl<M: Model> Instance<M> {
 /// # Safety
 /// `c` must be NULL or a live component of this model (the standard's precondition); `state` must be NULL or point to an fmi2FMUstate variable.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { get_fmu_state_as::<M>("fmi2GetFMUstate", c, state) }
+}
+
+/// `fmi2GetFMUstate` or its FMI 3.0 twin (by `function`).
+///
+/// # Safety
+/// As for [`get_fmu_state`].
+pub unsafe fn get_fmu_state_as<M: Model>(
+    function: &'static str,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
-        this.trace(|| "fmi2GetFMUstate".into());
+        this.trace(|| function.into());
         if state.is_null() {
             return Err("the FMUstate pointer is NULL".into());
         }
@@ -80,7 +93,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2GetFMUstate", ANY_BUT_FATAL, body) }
+    unsafe { call::<M>(c, function, ANY_BUT_FATAL, body) }
 }
 
 /// `fmi2SetFMUstate`.
@@ -88,8 +101,17 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 /// # Safety
 /// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { set_fmu_state_as::<M>("fmi2SetFMUstate", c, state) }
+}
+
+/// `fmi2SetFMUstate` or its FMI 3.0 twin (by `function`).
+///
+/// # Safety
+/// As for [`set_fmu_state`].
+pub unsafe fn set_fmu_state_as<M: Model>(function: &'static str, c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
-        this.trace(|| "fmi2SetFMUstate".into());
+        this.trace(|| function.into());
         if !this.owns(state) {
             return Err("the FMU state was not created by this instance (or was freed)".into());
         }
@@ -99,7 +121,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2SetFMUstate", ANY_BUT_FATAL, body) }
+    unsafe { call::<M>(c, function, ANY_BUT_FATAL, body) }
 }
 
 /// `fmi2FreeFMUstate`.
@@ -107,8 +129,21 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// # Safety
 /// `c` must be NULL or a live component of this model (the standard's precondition); `state` must be NULL or point to an fmi2FMUstate variable.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { free_fmu_state_as::<M>("fmi2FreeFMUstate", c, state) }
+}
+
+/// `fmi2FreeFMUstate` or its FMI 3.0 twin (by `function`).
+///
+/// # Safety
+/// As for [`free_fmu_state`].
+pub unsafe fn free_fmu_state_as<M: Model>(
+    function: &'static str,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
-        this.trace(|| "fmi2FreeFMUstate".into());
+        this.trace(|| function.into());
         if state.is_null() {
             return Err("the FMUstate pointer is NULL".into());
         }
@@ -128,7 +163,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2FreeFMUstate", ANY_BUT_FATAL, body) }
+    unsafe { call::<M>(c, function, ANY_BUT_FATAL, body) }
 }
 
 fn serialize_state<M: Model>(guid: &str, snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
@@ -182,6 +217,20 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { serialized_fmu_state_size_as::<M>("fmi2SerializedFMUstateSize", c, state, size) }
+}
+
+/// `fmi2SerializedFMUstateSize` or its FMI 3.0 twin (by `function`).
+///
+/// # Safety
+/// As for [`serialized_fmu_state_size`].
+pub unsafe fn serialized_fmu_state_size_as<M: Model>(
+    function: &'static str,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         if size.is_null() {
             return Err("the size pointer is NULL".into());
@@ -196,7 +245,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2SerializedFMUstateSize", ANY_BUT_FATAL, body) }
+    unsafe { call::<M>(c, function, ANY_BUT_FATAL, body) }
 }
 
 /// `fmi2SerializeFMUstate`.
@@ -204,6 +253,21 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 /// # Safety
 /// `c` must be NULL or a live component of this model (the standard's precondition); `out` must hold `size` writable bytes when non-NULL.
 pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    out: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { serialize_fmu_state_as::<M>("fmi2SerializeFMUstate", c, state, out, size) }
+}
+
+/// `fmi2SerializeFMUstate` or its FMI 3.0 twin (by `function`).
+///
+/// # Safety
+/// As for [`serialize_fmu_state`].
+pub unsafe fn serialize_fmu_state_as<M: Model>(
+    function: &'static str,
     c: fmi2Component,
     state: fmi2FMUstate,
     out: *mut fmi2Byte,
@@ -224,7 +288,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2SerializeFMUstate", ANY_BUT_FATAL, body) }
+    unsafe { call::<M>(c, function, ANY_BUT_FATAL, body) }
 }
 
 /// `fmi2DeSerializeFMUstate`.
@@ -233,6 +297,21 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 /// `c` must be NULL or a live component of this model (the standard's precondition); `data` must hold `size` bytes when non-NULL and `state` must be
 /// NULL or point to an fmi2FMUstate variable.
 pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    data: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { deserialize_fmu_state_as::<M>("fmi2DeSerializeFMUstate", c, data, size, state) }
+}
+
+/// `fmi2DeSerializeFMUstate` or its FMI 3.0 twin (by `function`).
+///
+/// # Safety
+/// As for [`deserialize_fmu_state`].
+pub unsafe fn deserialize_fmu_state_as<M: Model>(
+    function: &'static str,
     c: fmi2Component,
     data: *const fmi2Byte,
     size: usize,
@@ -249,5 +328,5 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2DeSerializeFMUstate", ANY_BUT_FATAL, body) }
+    unsafe { call::<M>(c, function, ANY_BUT_FATAL, body) }
 }

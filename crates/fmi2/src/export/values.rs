@@ -112,15 +112,60 @@ impl Scalar for CBool {
     }
 }
 
-unsafe fn get_values<M: Model, S: Scalar>(
+/// fmi3Boolean is a C bool (one byte); a byte other than 0 is true.
+#[derive(Clone, Copy)]
+#[repr(transparent)]
+pub(crate) struct CBool3(pub(crate) u8);
+
+impl Scalar for CBool3 {
+    const BASE: BaseType = BaseType::Boolean;
+    type Value = bool;
+    fn to_value(self) -> bool {
+        self.0 != 0
+    }
+    fn from_value(v: bool) -> Self {
+        CBool3(v as u8)
+    }
+    fn check<M: Model>(_: &M, _: &Variable, _: bool) -> Result<(), String> {
+        Ok(())
+    }
+    fn set<M: Model>(m: &mut M, vr: u32, v: bool) {
+        m.set_boolean(vr, v)
+    }
+    fn get<M: Model>(m: &mut M, vr: u32) -> bool {
+        m.get_boolean(vr)
+    }
+    fn independent(_: f64) -> bool {
+        false
+    }
+}
+
+/// The count check of FMI 3.0's get/set: `nValues` is the number of values
+/// of all the variables named, which is `nValueReferences` for scalars.
+fn check_count(nvr: usize, n_values: Option<usize>) -> Result<(), String> {
+    match n_values {
+        Some(n) if n != nvr => {
+            Err(format!("nValues = {n} but {nvr} value references were given (every variable of this FMU is a scalar)"))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The get functions of both versions; `n_values` is FMI 3.0's count (None in 2.0).
+///
+/// # Safety
+/// As for [`get_real`].
+pub(crate) unsafe fn get_values<M: Model, S: Scalar>(
     c: fmi2Component,
     function: &'static str,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut S,
+    n_values: Option<usize>,
 ) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| format!("{function}(nvr={nvr})"));
+        check_count(nvr, n_values)?;
         // SAFETY: the master passes arrays of nvr elements (or NULL, refused).
         let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
         // SAFETY: as above, for the output array.
@@ -139,14 +184,20 @@ unsafe fn get_values<M: Model, S: Scalar>(
     unsafe { call::<M>(c, function, READABLE, body) }
 }
 
-unsafe fn set_values<M: Model, S: Scalar>(
+/// The set functions of both versions; `n_values` is FMI 3.0's count (None in 2.0).
+///
+/// # Safety
+/// As for [`get_real`].
+pub(crate) unsafe fn set_values<M: Model, S: Scalar>(
     c: fmi2Component,
     function: &'static str,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const S,
+    n_values: Option<usize>,
 ) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
+        check_count(nvr, n_values)?;
         // SAFETY: the master passes arrays of nvr elements (or NULL, refused).
         let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
         // SAFETY: as above, for the value array.
@@ -181,7 +232,7 @@ pub unsafe fn get_real<M: Model>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { get_values::<M, fmi2Real>(c, "fmi2GetReal", vr, nvr, value) }
+    unsafe { get_values::<M, fmi2Real>(c, "fmi2GetReal", vr, nvr, value, None) }
 }
 
 /// `fmi2GetInteger`.
@@ -195,7 +246,7 @@ pub unsafe fn get_integer<M: Model>(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { get_values::<M, fmi2Integer>(c, "fmi2GetInteger", vr, nvr, value) }
+    unsafe { get_values::<M, fmi2Integer>(c, "fmi2GetInteger", vr, nvr, value, None) }
 }
 
 /// `fmi2GetBoolean`.
@@ -209,7 +260,7 @@ pub unsafe fn get_boolean<M: Model>(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: forwarded contract; CBool is repr(transparent) over fmi2Boolean.
-    unsafe { get_values::<M, CBool>(c, "fmi2GetBoolean", vr, nvr, value as *mut CBool) }
+    unsafe { get_values::<M, CBool>(c, "fmi2GetBoolean", vr, nvr, value as *mut CBool, None) }
 }
 
 /// `fmi2GetString`: these models have no String variables.
@@ -247,7 +298,7 @@ pub unsafe fn set_real<M: Model>(
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { set_values::<M, fmi2Real>(c, "fmi2SetReal", vr, nvr, value) }
+    unsafe { set_values::<M, fmi2Real>(c, "fmi2SetReal", vr, nvr, value, None) }
 }
 
 /// `fmi2SetInteger`.
@@ -261,7 +312,7 @@ pub unsafe fn set_integer<M: Model>(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { set_values::<M, fmi2Integer>(c, "fmi2SetInteger", vr, nvr, value) }
+    unsafe { set_values::<M, fmi2Integer>(c, "fmi2SetInteger", vr, nvr, value, None) }
 }
 
 /// `fmi2SetBoolean`.
@@ -275,7 +326,7 @@ pub unsafe fn set_boolean<M: Model>(
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: forwarded contract; CBool is repr(transparent) over fmi2Boolean.
-    unsafe { set_values::<M, CBool>(c, "fmi2SetBoolean", vr, nvr, value as *const CBool) }
+    unsafe { set_values::<M, CBool>(c, "fmi2SetBoolean", vr, nvr, value as *const CBool, None) }
 }
 
 /// `fmi2SetString`: these models have no String variables.
