@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
-"""The paper scenario (SPEC §4) through the three FMUs, stepped by fmpy's FMU2Slave.
+"""The paper scenario (SPEC §4) through the three FMUs, stepped by fmpy's FMU2Slave
+(or, with --fmi 3, through their FMI 3.0 twins in target/fmu/fmi3 by fmpy's FMU3Slave).
 
 A hand-written master in the Gauss-Seidel order of SPEC §8: at every t_k read the
 reference and plant outputs, set the controller inputs, read δ_c(t_k) (direct
 feedthrough), set the plant input, then step all three. No start value is set:
 every FMU's defaults are the paper scenario.
 
-    python examples/paper_scenario_fmpy.py [--fmu-dir target/fmu] [--law 1|2|3|4] [--csv out.csv]
+    python examples/paper_scenario_fmpy.py [--fmi 2|3] [--fmu-dir target/fmu] [--law 1|2|3|4] [--csv out.csv]
 
 As a module: `run(fmu_dir, law, t_end, step, params, on_sample)` returns
 (metrics, samples); `ClosedLoop` exposes the single steps (sample, step, FMU
@@ -21,6 +22,7 @@ import sys
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
 LAWS = {1: "SVM + L2-gain", 2: "PD", 3: "SVM + inverse dynamics", 4: "SVM + L2-gain, command-filtered"}
 
@@ -28,22 +30,87 @@ LAWS = {1: "SVM + L2-gain", 2: "PD", 3: "SVM + inverse dynamics", 4: "SVM + L2-g
 COLUMNS = ("time", "heading", "yaw_rate", "rudder_angle", "rudder_command", "heading_desired", "yaw_rate_desired")
 
 
+class Slave3:
+    """An FMU3Slave behind the FMU2Slave methods this master calls, so one
+    master drives both versions: setupExperiment's times go to
+    fmi3EnterInitializationMode, getReal/setReal are fmi3Get/SetFloat64,
+    setInteger is fmi3SetInt32, the FMU-state functions are the fmi3 ones."""
+
+    def __init__(self, slave):
+        self.s = slave
+        self.start, self.stop = 0.0, None
+
+    def setupExperiment(self, startTime=0.0, stopTime=None, **_):
+        self.start, self.stop = startTime, stopTime
+
+    def enterInitializationMode(self):
+        self.s.enterInitializationMode(startTime=self.start, stopTime=self.stop)
+
+    def exitInitializationMode(self):
+        self.s.exitInitializationMode()
+
+    def getReal(self, vr):
+        return self.s.getFloat64(vr)
+
+    def setReal(self, vr, values):
+        self.s.setFloat64(vr, values)
+
+    def getInteger(self, vr):
+        return self.s.getInt32(vr)
+
+    def setInteger(self, vr, values):
+        self.s.setInt32(vr, values)
+
+    def getBoolean(self, vr):
+        return self.s.getBoolean(vr)
+
+    def setBoolean(self, vr, values):
+        self.s.setBoolean(vr, values)
+
+    def doStep(self, currentCommunicationPoint, communicationStepSize):
+        event, terminate, early, last = self.s.doStep(currentCommunicationPoint, communicationStepSize)
+        if event or terminate or early or last != currentCommunicationPoint + communicationStepSize:
+            raise RuntimeError(f"fmi3DoStep out-arguments {event, terminate, early, last}")
+
+    def getFMUstate(self):
+        return self.s.getFMUState()
+
+    def setFMUstate(self, state):
+        self.s.setFMUState(state)
+
+    def freeFMUstate(self, state):
+        self.s.freeFMUState(state)
+
+    def terminate(self):
+        self.s.terminate()
+
+    def freeInstance(self):
+        self.s.freeInstance()
+
+
 class Unit:
     """One FMU instance with its value references looked up by name.
 
     `unzip_dir` reuses an extracted FMU (otherwise the FMU is extracted here and
     removed on close); `callbacks` is passed to fmi2Instantiate (fmpy's default
-    logger prints to the console)."""
+    logger prints to the console), `log_message` to fmi3InstantiateCoSimulation
+    for an FMI 3.0 FMU (whose `slave` is then a `Slave3`)."""
 
-    def __init__(self, path, name, unzip_dir=None, callbacks=None):
+    def __init__(self, path, name, unzip_dir=None, callbacks=None, log_message=None):
         self.md = read_model_description(path)
         self.owns_dir = unzip_dir is None
         self.dir = extract(path) if unzip_dir is None else unzip_dir
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.vr = {n: v.valueReference for n, v in self.vars.items()}
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self.slave.instantiate(callbacks=callbacks)
+        args = dict(guid=self.md.guid, unzipDirectory=self.dir, modelIdentifier=self.md.coSimulation.modelIdentifier,
+                    instanceName=name)
+        if self.md.fmiVersion == "3.0":
+            slave = FMU3Slave(**args)
+            slave.instantiate(logMessage=log_message)
+            self.slave = Slave3(slave)
+        else:
+            self.slave = FMU2Slave(**args)
+            self.slave.instantiate(callbacks=callbacks)
 
     def refs(self, *names):
         return [self.vr[n] for n in names]
@@ -53,7 +120,7 @@ class Unit:
         var = self.vars[name]
         if var.type == "Boolean":
             self.slave.setBoolean([var.valueReference], [bool(value)])
-        elif var.type == "Integer":
+        elif var.type in ("Integer", "Int32"):
             self.slave.setInteger([var.valueReference], [int(value)])
         else:
             self.slave.setReal([var.valueReference], [float(value)])
@@ -75,16 +142,19 @@ class ClosedLoop:
 
     `params` maps (unit, name) to a start value, unit one of "ship",
     "controller", "reference"; `unzip_dirs` maps a model identifier to an
-    extracted FMU to reuse; `names` prefixes the instance names."""
+    extracted FMU to reuse; `names` prefixes the instance names; `log_message`
+    is the logger of FMI 3.0 FMUs (the FMUs in `fmu_dir` may be of either version)."""
 
-    def __init__(self, fmu_dir, law=1, t_end=150.0, params=None, callbacks=None, unzip_dirs=None, names=""):
+    def __init__(self, fmu_dir, law=1, t_end=150.0, params=None, callbacks=None, unzip_dirs=None, names="",
+                 log_message=None):
         unzip_dirs = unzip_dirs or {}
         self.units = {}
         try:
             for key, model in (("ship", "NomotoShip"), ("controller", "CourseController"),
                                ("reference", "HeadingReference")):
                 self.units[key] = Unit(os.path.join(fmu_dir, model + ".fmu"), names + key,
-                                       unzip_dir=unzip_dirs.get(model), callbacks=callbacks)
+                                       unzip_dir=unzip_dirs.get(model), callbacks=callbacks,
+                                       log_message=log_message)
             self.ship, self.ctl, self.ref = (self.units[k] for k in ("ship", "controller", "reference"))
             for u in self.units.values():
                 u.slave.setupExperiment(startTime=0.0, stopTime=t_end)
@@ -171,7 +241,7 @@ def run(fmu_dir, law=1, t_end=150.0, step=0.01, params=None, on_sample=None, **l
 
     Samples are taken at t_k = k·step, k = 0..round(t_end/step); `on_sample` is
     called with each one (it may raise to stop the run early). `loop_options`
-    go to ClosedLoop (callbacks, unzip_dirs, names)."""
+    go to ClosedLoop (callbacks, unzip_dirs, names, log_message)."""
     with ClosedLoop(fmu_dir, law, t_end, params, **loop_options) as loop:
         n = round(t_end / step)
         samples = []
@@ -196,10 +266,14 @@ def write_csv(path, samples):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--fmu-dir", default=os.path.join(os.path.dirname(__file__), "..", "target", "fmu"))
+    ap.add_argument("--fmi", type=int, choices=[2, 3], default=2,
+                    help="FMI version of the FMUs (default dir: target/fmu or target/fmu/fmi3)")
+    ap.add_argument("--fmu-dir")
     ap.add_argument("--law", type=int, choices=[1, 2, 3, 4], action="append")
     ap.add_argument("--csv", help="write the samples of the (last) law to this CSV file")
     args = ap.parse_args()
+    if args.fmu_dir is None:
+        args.fmu_dir = os.path.join(os.path.dirname(__file__), "..", "target", "fmu", *(["fmi3"] if args.fmi == 3 else []))
     print(f"{'law':<26} {'yaw-rate RMSE':>14} {'heading RMSE':>13} {'IAE':>9} {'max|δc|':>9} {'TV(δc)':>9}")
     print(f"{'':<26} {'[rad/s]':>14} {'[rad]':>13} {'[rad·s]':>9} {'[deg]':>9} {'[rad]':>9}")
     for law in args.law or [1, 2, 3]:
