@@ -7,7 +7,9 @@
 //!   each), plus the seed corpora they start from;
 //! - [`probe`]: deliberate misuse of a loaded FMU's C ABI (NULL pointers,
 //!   foreign components and states, a wrong GUID, Model Exchange), reporting
-//!   raw statuses and what the FMU logged, for the robustness tests.
+//!   raw statuses and what the FMU logged, for the robustness tests;
+//! - [`fmi3`]: a small dlopen harness of the FMI 3.0 C API of an FMI 3.0
+//!   archive (the tests of the FMI 3.0 export layer; it is no importer).
 //!
 //! Both call FMI functions through raw pointers, so this crate has `unsafe`
 //! code, each block with the reason it is sound; it reaches `fmi2`'s internals
@@ -15,5 +17,6 @@
 //! [`fmi2::export::framing`], [`fmi2::export::check_serialized`],
 //! [`fmi2::import::CallbackEnv`]).
 
+pub mod fmi3;
 pub mod fuzzing;
 pub mod probe;
