@@ -1,7 +1,7 @@
 //! Writes the committed seed corpora of the fuzz targets:
 //! `fuzz/seeds/deserialize/` (real serialized states of every model in several
-//! phases) and `fuzz/seeds/fmi_calls/` (typical call sequences for every
-//! model). A plain program, never built with fuzzing instrumentation;
+//! phases), `fuzz/seeds/fmi_calls/` and `fuzz/seeds/fmi3_calls/` (typical FMI
+//! 2.0 and 3.0 call sequences for every model). A plain program, never built with fuzzing instrumentation;
 //! `scripts/fuzz.sh` runs it when the folders are missing:
 //!
 //!     cargo run --release -p fmi2-testkit --example make_seeds
@@ -26,8 +26,8 @@ impl ModelVisitor for SampleStates {
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds");
-    let (states, calls) = (root.join("deserialize"), root.join("fmi_calls"));
-    for d in [&states, &calls] {
+    let (states, calls, calls3) = (root.join("deserialize"), root.join("fmi_calls"), root.join("fmi3_calls"));
+    for d in [&states, &calls, &calls3] {
         std::fs::create_dir_all(d).unwrap();
     }
     // The order is the fuzz targets' model byte: the registry's.
@@ -52,6 +52,13 @@ fn main() {
             let mut data = vec![m as u8];
             data.extend_from_slice(seq);
             write(&calls, &format!("{name}-{i}"), &data);
+        }
+    }
+    for (i, seq) in fmi2_testkit::fuzzing3::sample_call_sequences().iter().enumerate() {
+        for (m, (name, _)) in per_model.iter().enumerate() {
+            let mut data = vec![m as u8];
+            data.extend_from_slice(seq);
+            write(&calls3, &format!("{name}-{i}"), &data);
         }
     }
     println!("seeds written to {}", root.display());

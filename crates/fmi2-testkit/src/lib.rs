@@ -4,7 +4,8 @@
 //! - [`fuzzing`]: safe entry points that drive the export layer of a
 //!   [`Model`](fmi2::Model) in-process with arbitrary bytes and check its
 //!   promises after every call (the cargo-fuzz targets in `fuzz/` are one line
-//!   each), plus the seed corpora they start from;
+//!   each), plus the seed corpora they start from; [`fuzzing3`] the same for
+//!   the FMI 3.0 functions;
 //! - [`probe`]: deliberate misuse of a loaded FMU's C ABI (NULL pointers,
 //!   foreign components and states, a wrong GUID, Model Exchange), reporting
 //!   raw statuses and what the FMU logged, for the robustness tests;
@@ -19,4 +20,5 @@
 
 pub mod fmi3;
 pub mod fuzzing;
+pub mod fuzzing3;
 pub mod probe;
