@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs examples/lifecycle.rs (whole FMU lifecycles through the C ABI, for every
+# Runs examples/lifecycle.rs (whole FMU lifecycles through the FMI 2.0 and 3.0 C APIs, for every
 # FMU) under valgrind memcheck and fails on any definitely lost byte or memory
 # error. scripts/test.sh runs 300 cycles; the default takes a few minutes.
 #
