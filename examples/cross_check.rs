@@ -10,6 +10,15 @@
 //!     ReadMe.md          what the model is and how the reference was made
 //! ```
 //!
+//! and the same for the FMI 3.0 archives (target/fmu/fmi3/, the same
+//! libraries), with the same inputs, options and reference — the FMI 3.0
+//! FMUs step bit-identically to their FMI 2.0 twins, which
+//! tests/crosstool/test_cross_check.py checks by re-simulating them:
+//!
+//! ```text
+//! target/cross-check/fmus/3.0/cs/x86_64-linux/helmsman/<version>/<Model>/
+//! ```
+//!
 //! ```text
 //! cargo run --release --example cross_check
 //! ```
@@ -355,12 +364,29 @@ fn simulate(fmu_path: &Path, inputs: &Table) -> Result<Table> {
     Ok(reference)
 }
 
+/// The placeholder of the FMI 3.0 sentence in a ReadMe (empty in the FMI 2.0 tree).
+const FMI3_NOTE: &str = "<!-- fmi3 -->";
+
+/// The FMI 3.0 tree's ReadMe from the FMI 2.0 one.
+fn read_me3(text: &str, version: &str) -> String {
+    text.replace(
+        &format!("FMI 2.0 Co-Simulation, linux64, exported by {TOOL} {version} (Rust).\n\n{FMI3_NOTE}\n"),
+        &format!(
+            "FMI 3.0 Co-Simulation, x86_64-linux, exported by {TOOL} {version} (Rust).\n\n\
+             The FMU is the FMI 3.0 archive of the same library as the FMI 2.0 one of \
+             fmus/2.0/cs/linux64/{TOOL}/{version}; it steps bit-identically, so the reference \
+             below (computed through FMI 2.0) is its reference too.\n"
+        ),
+    )
+}
+
 fn read_me(model: &str, version: &str, about: &str, inputs: &str, reference: &Table, timing: Timing) -> String {
     let Timing { start, stop, step, .. } = timing;
     let mut s = String::new();
     let _ = writeln!(s, "# {model} — {TOOL} {version}\n");
     let _ = writeln!(s, "{about}\n");
     let _ = writeln!(s, "FMI 2.0 Co-Simulation, linux64, exported by {TOOL} {version} (Rust).\n");
+    let _ = writeln!(s, "{FMI3_NOTE}\n");
     let _ = writeln!(s, "## Inputs (`{model}_in.csv`)\n\n{inputs}\n");
     let _ = writeln!(
         s,
@@ -471,6 +497,7 @@ fn main() -> Result<()> {
         bail!("the FMUs are built for linux64 only, not {}", fmi2::import::PLATFORM);
     }
     let base = target.join("cross-check/fmus/2.0/cs/linux64").join(TOOL).join(version);
+    let base3 = target.join("cross-check/fmus/3.0/cs/x86_64-linux").join(TOOL).join(version);
     for (model, path) in helmsman::fmus::ALL {
         ensure!(Path::new(path).is_file(), "{model}: {path} is missing (build the FMUs with `cargo build --release`)");
     }
@@ -504,7 +531,24 @@ fn main() -> Result<()> {
         );
         fs::write(dir.join(format!("{model}_ref.opt")), opt)?;
         let text = read_me(model, version, &case.about, &case.inputs_text, &reference, timing);
-        fs::write(dir.join("ReadMe.md"), text)?;
+        fs::write(dir.join("ReadMe.md"), text.replace(&format!("{FMI3_NOTE}\n\n"), ""))?;
+
+        // The FMI 3.0 twin: its archive, the same inputs, options and reference.
+        let dir3 = base3.join(model);
+        if dir3.exists() {
+            fs::remove_dir_all(&dir3).with_context(|| format!("cannot clear {}", dir3.display()))?;
+        }
+        fs::create_dir_all(&dir3).with_context(|| format!("cannot create {}", dir3.display()))?;
+        let source3 = helmsman::fmus::path3(model).context("an FMU of the registry")?;
+        ensure!(source3.is_file(), "{model}: {} is missing (`cargo build --release`)", source3.display());
+        fs::copy(&source3, dir3.join(format!("{model}.fmu")))
+            .with_context(|| format!("cannot copy {}", source3.display()))?;
+        for f in [format!("{model}_in.csv"), format!("{model}_ref.csv"), format!("{model}_ref.opt")] {
+            if dir.join(&f).is_file() {
+                fs::copy(dir.join(&f), dir3.join(&f))?;
+            }
+        }
+        fs::write(dir3.join("ReadMe.md"), read_me3(&text, version))?;
         println!(
             "{model}: {} input rows, {} reference rows × {} outputs → {}",
             inputs.rows.len(),
@@ -513,5 +557,6 @@ fn main() -> Result<()> {
             dir.display()
         );
     }
+    println!("FMI 3.0 twins → {}", base3.display());
     Ok(())
 }

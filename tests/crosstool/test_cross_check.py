@@ -220,3 +220,54 @@ def test_fmpy_cross_check_runner_timing_still_validates(model):
     problem = validate_result(result=result, reference=reference[keep], t_start=opts["StartTime"],
                               t_stop=opts["StopTime"])
     assert problem is None, f"{model} with fmpy's cross-check timing ({steps} steps): {problem}"
+
+
+# --------------------------------------------------------------------------- the FMI 3.0 tree
+
+XC3_DIR = FMU_DIR.parent / "cross-check" / "fmus" / "3.0" / "cs" / "x86_64-linux" / "helmsman" / VERSION
+
+
+def model_dir3(model):
+    d = XC3_DIR / model
+    if not d.is_dir():
+        pytest.fail(f"{d} is missing: run `cargo run --release --example cross_check`")
+    return d
+
+
+def test_fmi3_tree_has_every_built_fmu():
+    built = sorted(p.stem for p in (FMU_DIR / "fmi3").glob("*.fmu"))
+    assert built == sorted(ALL_MODELS), f"FMI 3.0 archives {built}"
+    if not XC3_DIR.is_dir():
+        pytest.fail(f"{XC3_DIR} is missing: run `cargo run --release --example cross_check`")
+    assert sorted(p.name for p in XC3_DIR.iterdir() if p.is_dir()) == built
+
+
+@pytest.mark.parametrize("model", ALL_MODELS)
+def test_fmi3_fmpy_validate_test_fmu_reports_no_problem(model):
+    d = model_dir3(model)
+    assert (d / f"{model}.fmu").read_bytes() == (FMU_DIR / "fmi3" / f"{model}.fmu").read_bytes(), "stale FMU"
+    md = read_model_description(str(d / f"{model}.fmu"), validate=True, validate_variable_names=True)
+    assert md.fmiVersion == "3.0"
+    problems = validate_test_fmu(str(d))
+    assert problems == [], "\n".join(problems)
+
+
+@pytest.mark.parametrize("model", ALL_MODELS)
+def test_fmi3_resimulation_with_ref_opt_matches_the_reference(model):
+    """fmpy re-simulates the FMI 3.0 FMU with the tree's inputs and timing:
+    validate_result accepts it, and it equals the FMI 2.0 re-simulation
+    exactly (the same library, driven through the other interface)."""
+    d = model_dir3(model)
+    opts = read_ref_opt_file(str(d / f"{model}_ref.opt"))
+    start, stop, step = opts["StartTime"], opts["StopTime"], opts["StepSize"]
+    reference = read_checked_csv(str(d / f"{model}_ref.csv"))
+    in_csv = d / f"{model}_in.csv"
+    inputs = read_csv(str(in_csv)) if in_csv.is_file() else None
+    kw = dict(input=inputs, output=list(reference.dtype.names[1:]), start_time=start, stop_time=stop,
+              output_interval=step, relative_tolerance=opts["RelTol"])
+    result = simulate_fmu(str(d / f"{model}.fmu"), **kw)
+    problem = validate_result(result=result, reference=reference, t_start=start, t_stop=stop)
+    assert problem is None, f"{model}: {problem}"
+    result2 = simulate_fmu(str(model_dir(model) / f"{model}.fmu"), **kw)
+    for name in result.dtype.names:
+        assert np.array_equal(result[name], result2[name]), f"{model}.{name}: FMI 3.0 and 2.0 runs differ"
