@@ -140,6 +140,21 @@ impl Scalar for CBool3 {
     }
 }
 
+/// A lookup refusal in the type names of the calling function's version
+/// (the index speaks FMI 2.0: Real, Integer); cold, only on refusals.
+#[cold]
+fn in_version(function: &str, e: String) -> String {
+    if !super::instance::is_fmi3(function) {
+        return e;
+    }
+    e.replace("a Real", "a Float64")
+        .replace("a Integer", "an Int32")
+        .replace("unknown Real", "unknown Float64")
+        .replace("unknown Integer", "unknown Int32")
+        .replace("type Real", "type Float64")
+        .replace("type Integer", "type Int32")
+}
+
 /// The count check of FMI 3.0's get/set: `nValues` is the number of values
 /// of all the variables named, which is `nValueReferences` for scalars.
 fn check_count(nvr: usize, n_values: Option<usize>) -> Result<(), String> {
@@ -171,7 +186,7 @@ pub(crate) unsafe fn get_values<M: Model, S: Scalar>(
         // SAFETY: as above, for the output array.
         let out = unsafe { slice_mut(value, nvr, "the value array")? };
         for (r, o) in vrs.iter().zip(out.iter_mut()) {
-            let var = lookup::<M>(&this.index, S::BASE, *r)?;
+            let var = lookup::<M>(&this.index, S::BASE, *r).map_err(|e| in_version(function, e))?;
             *o = if var.causality == Causality::Independent {
                 S::from_value(S::independent(this.time))
             } else {
@@ -208,7 +223,7 @@ pub(crate) unsafe fn set_values<M: Model, S: Scalar>(
         });
         // Check everything before changing anything, so a refused call changes nothing.
         for (r, v) in vrs.iter().zip(vals) {
-            let var = lookup::<M>(&this.index, S::BASE, *r)?;
+            let var = lookup::<M>(&this.index, S::BASE, *r).map_err(|e| in_version(function, e))?;
             this.index.may_set(S::BASE, *r, var, this.phase)?;
             S::check(&this.model, var, v.to_value())?;
         }
