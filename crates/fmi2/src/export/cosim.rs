@@ -70,11 +70,14 @@ pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_
 
 /// One communication step from `t` by `h`, with every check of `fmi2DoStep`
 /// and `fmi3DoStep`: a refused step changes nothing.
+#[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub(crate) fn step<M: Model>(this: &mut Instance<M>, t: f64, h: f64) -> Result<(), String> {
-    if !t.is_finite() {
+    // Plain comparisons (NaN fails them all): this runs on every step.
+    if !(t.abs() <= f64::MAX) {
         return Err(format!("currentCommunicationPoint {t} is not finite"));
     }
-    if !(h.is_finite() && h > 0.0) {
+    if !(h > 0.0 && h <= f64::MAX) {
         return Err(format!("communicationStepSize {h} must be finite and > 0"));
     }
     if (t - this.time).abs() > time_tolerance(this.time) {
@@ -84,7 +87,7 @@ pub(crate) fn step<M: Model>(this: &mut Instance<M>, t: f64, h: f64) -> Result<(
             t - this.time
         ));
     }
-    if !(t + h).is_finite() {
+    if !((t + h).abs() <= f64::MAX) {
         return Err(format!("the step to {t} + {h} leaves the range of time"));
     }
     if this.step_checked != Some(h.to_bits()) {

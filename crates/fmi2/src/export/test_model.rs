@@ -101,7 +101,10 @@ impl Model for Tiny {
     }
 
     fn check_step(&self, h: f64) -> Result<(), String> {
-        if h > 100.0 { Err(format!("a step of {h} s is too long")) } else { Ok(()) }
+        // The limit depends on a tunable parameter, so the layer's cache of
+        // accepted step sizes must be dropped when it is set.
+        let limit = 100.0 * self.mode as f64;
+        if h > limit { Err(format!("a step of {h} s is too long (limit {limit} s)")) } else { Ok(()) }
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {

@@ -291,6 +291,33 @@ fn a_refusal_changes_nothing() {
 }
 
 #[test]
+fn an_accepted_step_size_is_checked_again_after_a_parameter_or_state_change() {
+    let set_mode = |f: &Fixture, m: i32| {
+        // SAFETY: live component; arrays of one element.
+        unsafe { set_integer::<Tiny>(f.c, &test_model::MODE, 1, &m) }
+    };
+    // SAFETY (this block): live components; plain values.
+    unsafe {
+        // A tunable parameter that lowers the limit after a step size was accepted.
+        let f = Fixture::in_phase(Phase::StepComplete);
+        assert_eq!(set_mode(&f, 2), OK);
+        assert_eq!(do_step::<Tiny>(f.c, 0.0, 150.0, 1), OK, "150 s is within mode 2's limit");
+        assert_eq!(set_mode(&f, 1), OK);
+        assert_eq!(do_step::<Tiny>(f.c, 150.0, 150.0, 1), ERR, "the cached acceptance outlived the parameter");
+        f.last_message_contains("too long (limit 100 s)");
+
+        // A restored state with the lower limit.
+        let f = Fixture::in_phase(Phase::StepComplete);
+        let saved = f.state();
+        assert_eq!(set_mode(&f, 2), OK);
+        assert_eq!(do_step::<Tiny>(f.c, 0.0, 150.0, 1), OK);
+        assert_eq!(set_fmu_state::<Tiny>(f.c, saved), OK);
+        assert_eq!(do_step::<Tiny>(f.c, 0.0, 150.0, 1), ERR, "the cached acceptance outlived the state");
+        f.last_message_contains("too long (limit 100 s)");
+    }
+}
+
+#[test]
 fn a_panic_is_fatal_and_only_free_remains() {
     let f = Fixture::in_phase(Phase::Fatal);
     f.last_message_contains("internal error (panic: deliberate test panic)");
