@@ -1,8 +1,16 @@
-//! `modelDescription.xml` of FMI 2.0, read with quick-xml into [`ModelDescription`].
+//! `modelDescription.xml` of FMI 2.0 or 3.0, read with quick-xml into [`ModelDescription`].
 //!
 //! The reader is strict about what the importer needs (required attributes, the
 //! form of numbers, indices of ModelStructure) and ignores what it does not use
 //! (unit and type definitions, vendor annotations, Model Exchange details).
+//!
+//! An FMI 3.0 description maps onto the same types: `Float64` is
+//! [`VarKind::Real`], `Int32` [`VarKind::Integer`], `Boolean`, `String` and
+//! `Enumeration` keep their names, `instantiationToken` is
+//! [`ModelDescription::guid`], and the value references of `<Output>` are
+//! resolved to variable positions. What the importer cannot drive (arrays,
+//! clocks, Binary, the other sized numeric types, structural parameters) is
+//! refused with [`ImportError::Unsupported`].
 
 use std::collections::HashSet;
 use std::fmt;
@@ -18,11 +26,11 @@ use super::limits::Limits;
 /// The parts of an FMI 2.0 `modelDescription.xml` an importer needs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelDescription {
-    /// `fmiVersion` ("2.0").
+    /// `fmiVersion` ("2.0" or "3.0"; see [`ModelDescription::is_fmi3`]).
     pub fmi_version: String,
     /// `modelName`.
     pub model_name: String,
-    /// `guid`, passed to `fmi2Instantiate`.
+    /// `guid`, passed to `fmi2Instantiate` (FMI 3.0: `instantiationToken`).
     pub guid: String,
     /// `description`.
     pub description: Option<String>,
@@ -63,11 +71,11 @@ pub struct CoSimulationInfo {
     pub can_be_instantiated_only_once_per_process: bool,
     /// `canNotUseMemoryManagementFunctions`.
     pub can_not_use_memory_management_functions: bool,
-    /// `canGetAndSetFMUstate`.
+    /// `canGetAndSetFMUstate` (FMI 3.0: `canGetAndSetFMUState`).
     pub can_get_and_set_fmu_state: bool,
-    /// `canSerializeFMUstate`.
+    /// `canSerializeFMUstate` (FMI 3.0: `canSerializeFMUState`).
     pub can_serialize_fmu_state: bool,
-    /// `providesDirectionalDerivative`.
+    /// `providesDirectionalDerivative` (FMI 3.0: `providesDirectionalDerivatives`).
     pub provides_directional_derivative: bool,
 }
 
@@ -348,6 +356,11 @@ impl ModelDescription {
         self.co_simulation.as_ref().map(|cs| cs.model_identifier.as_str())
     }
 
+    /// Whether this is an FMI 3.0 description (`fmiVersion` 3.x).
+    pub fn is_fmi3(&self) -> bool {
+        self.fmi_version.starts_with('3')
+    }
+
     /// The name used in messages: the modelIdentifier, else the modelName.
     pub fn display_name(&self) -> &str {
         self.model_identifier().unwrap_or(&self.model_name)
@@ -567,6 +580,8 @@ struct Header {
 
 struct Builder<'x> {
     ctx: Ctx<'x>,
+    /// Read from the root element: which version's elements follow.
+    fmi3: bool,
     stack: Vec<String>,
     root_done: bool,
     header: Option<Header>,
@@ -602,6 +617,25 @@ fn bounded(builder: &Builder<'_>, e: &BytesStart<'_>, limits: &Limits, pos: usiz
     Ok(())
 }
 
+/// The variable elements of FMI 3.0's `<ModelVariables>`.
+const TYPES3: [&str; 15] = [
+    "Float32",
+    "Float64",
+    "Int8",
+    "UInt8",
+    "Int16",
+    "UInt16",
+    "Int32",
+    "UInt32",
+    "Int64",
+    "UInt64",
+    "Boolean",
+    "String",
+    "Binary",
+    "Enumeration",
+    "Clock",
+];
+
 /// Whether `name` may prefix C function names, as a modelIdentifier must (and
 /// so can never climb out of the binaries folder when used as a file name).
 fn is_c_identifier(name: &str) -> bool {
@@ -618,6 +652,7 @@ impl<'x> Builder<'x> {
     fn new(ctx: Ctx<'x>) -> Self {
         Self {
             ctx,
+            fmi3: false,
             stack: Vec::new(),
             root_done: false,
             header: None,
@@ -648,6 +683,8 @@ impl<'x> Builder<'x> {
                     .invalid(Some(pos), format!("the root element is <{name}>, not <fmiModelDescription>")));
             }
             self.root(e, pos)?;
+        } else if self.fmi3 {
+            self.open3(e, &name, pos)?;
         } else {
             match (self.parent(1), self.parent(2), name.as_str()) {
                 (Some("fmiModelDescription"), _, "CoSimulation") => self.co_simulation(e, pos)?,
@@ -685,7 +722,9 @@ impl<'x> Builder<'x> {
     fn end(&mut self, name: &str) -> Result<(), ImportError> {
         if self.stack.is_empty() {
             self.root_done = true;
-        } else if name == "ScalarVariable" && self.parent(1) == Some("ModelVariables") {
+        } else if (!self.fmi3 && name == "ScalarVariable" || self.fmi3 && TYPES3.contains(&name))
+            && self.parent(1) == Some("ModelVariables")
+        {
             let Some(p) = self.pending.take() else {
                 return Ok(());
             };
@@ -718,13 +757,15 @@ impl<'x> Builder<'x> {
         let a = Attrs::read(&self.ctx, e, "<fmiModelDescription>".into(), pos)?;
         // The version first: an FMI 1.0 or 3.0 file lacks other FMI 2.0 attributes.
         let version = a.required("fmiVersion")?.trim();
-        if version != "2.0" && !version.starts_with("2.0.") {
+        let fmi3 = version.starts_with("3.");
+        if version != "2.0" && !version.starts_with("2.0.") && !fmi3 {
             return Err(ImportError::NotFmi2 { file: self.ctx.file(), version: version.to_owned() });
         }
+        self.fmi3 = fmi3;
         self.header = Some(Header {
             fmi_version: version.to_owned(),
             model_name: a.required("modelName")?.to_owned(),
-            guid: a.required("guid")?.to_owned(),
+            guid: a.required(if fmi3 { "instantiationToken" } else { "guid" })?.to_owned(),
             description: a.string("description"),
             generation_tool: a.string("generationTool"),
             generation_date_and_time: a.string("generationDateAndTime"),
@@ -826,14 +867,23 @@ impl<'x> Builder<'x> {
     }
 
     fn unknown(&mut self, e: &BytesStart<'_>, pos: usize) -> Result<(), ImportError> {
-        let a = Attrs::read(&self.ctx, e, "<Unknown> of <Outputs>".into(), pos)?;
-        let index = a.required("index")?;
-        let index = index.trim().parse().map_err(|_| a.invalid("index", index, "a variable index"))?;
+        let (element, key, expected) = if self.fmi3 {
+            ("<Output> of <ModelStructure>", "valueReference", "a value reference")
+        } else {
+            ("<Unknown> of <Outputs>", "index", "a variable index")
+        };
+        let a = Attrs::read(&self.ctx, e, element.into(), pos)?;
+        let index = a.required(key)?;
+        let index = index.trim().parse().map_err(|_| a.invalid(key, index, expected))?;
         let dependencies = match a.get("dependencies") {
             None => None,
-            Some(d) => {
-                Some(parse_index_list(d).ok_or_else(|| a.invalid("dependencies", d, "a list of variable indices"))?)
-            }
+            Some(d) => Some(parse_index_list(d).ok_or_else(|| {
+                a.invalid(
+                    "dependencies",
+                    d,
+                    if self.fmi3 { "a list of value references" } else { "a list of variable indices" },
+                )
+            })?),
         };
         let kinds = match a.get("dependenciesKind") {
             None => None,
@@ -846,6 +896,144 @@ impl<'x> Builder<'x> {
         };
         self.outputs.push(PendingOutput { index, dependencies, kinds, pos });
         Ok(())
+    }
+
+    /// FMI 3.0: the element of the root's children and the variables'.
+    fn open3(&mut self, e: &BytesStart<'_>, name: &str, pos: usize) -> Result<(), ImportError> {
+        match (self.parent(1), self.parent(2), name) {
+            (Some("fmiModelDescription"), _, "CoSimulation") => self.co_simulation3(e, pos)?,
+            (Some("fmiModelDescription"), _, "ModelExchange") => self.model_exchange = true,
+            (Some("fmiModelDescription"), _, "DefaultExperiment") => self.default_experiment(e, pos)?,
+            (Some("LogCategories"), Some("fmiModelDescription"), "Category") => {
+                let a = Attrs::read(&self.ctx, e, "<Category>".into(), pos)?;
+                let category = a.required("name")?.to_owned();
+                self.log_categories.push(category);
+            }
+            (Some("ModelVariables"), Some("fmiModelDescription"), _) => self.variable3(e, name, pos)?,
+            (Some(t), Some("ModelVariables"), "Dimension") if TYPES3.contains(&t) => {
+                let var = self.pending.as_ref().map_or(String::new(), |p| p.name.clone());
+                return Err(
+                    self.unsupported(pos, format!("variable \"{var}\" is an array (<Dimension>); only scalars are"))
+                );
+            }
+            (Some("String"), Some("ModelVariables"), "Start") => {
+                let a = Attrs::read(&self.ctx, e, "<Start> of a String variable".into(), pos)?;
+                let value = a.required("value")?.to_owned();
+                if let Some(p) = self.pending.as_mut() {
+                    p.kind = Some(VarKind::String { start: Some(value) });
+                }
+            }
+            (Some("ModelStructure"), Some("fmiModelDescription"), "Output") => self.unknown(e, pos)?,
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn unsupported(&self, pos: usize, message: String) -> ImportError {
+        ImportError::Unsupported { file: self.ctx.file(), line: Some(self.ctx.line(pos)), message }
+    }
+
+    fn co_simulation3(&mut self, e: &BytesStart<'_>, pos: usize) -> Result<(), ImportError> {
+        let a = Attrs::read(&self.ctx, e, "<CoSimulation>".into(), pos)?;
+        let id = a.required("modelIdentifier")?;
+        if !is_c_identifier(id) {
+            return Err(a.invalid("modelIdentifier", id, "a C identifier"));
+        }
+        self.co_simulation = Some(CoSimulationInfo {
+            model_identifier: id.to_owned(),
+            needs_execution_tool: a.flag("needsExecutionTool")?,
+            can_handle_variable_communication_step_size: a.flag("canHandleVariableCommunicationStepSize")?,
+            can_interpolate_inputs: false,
+            max_output_derivative_order: a.parsed("maxOutputDerivativeOrder", "an unsigned integer")?.unwrap_or(0),
+            can_run_asynchronuously: false,
+            can_be_instantiated_only_once_per_process: a.flag("canBeInstantiatedOnlyOncePerProcess")?,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: a.flag("canGetAndSetFMUState")?,
+            can_serialize_fmu_state: a.flag("canSerializeFMUState")?,
+            provides_directional_derivative: a.flag("providesDirectionalDerivatives")?,
+        });
+        Ok(())
+    }
+
+    /// One variable element of FMI 3.0 (`<Float64 name=… valueReference=…/>`).
+    fn variable3(&mut self, e: &BytesStart<'_>, element: &str, pos: usize) -> Result<(), ImportError> {
+        let mut a = Attrs::read(&self.ctx, e, format!("<{element}>"), pos)?;
+        let name = a.required("name")?.to_owned();
+        a.element = format!("<{element} name=\"{name}\">");
+        let what = |why: &str| format!("variable \"{name}\" is {why}");
+        if TYPES3.contains(&element) && a.get("start").is_some_and(|s| s.split_ascii_whitespace().nth(1).is_some()) {
+            return Err(self.unsupported(pos, what("an array (several start values); only scalars are")));
+        }
+        let kind = match element {
+            "Float64" => VarKind::Real {
+                start: a.real("start")?,
+                unit: a.string("unit"),
+                display_unit: a.string("displayUnit"),
+                min: a.real("min")?,
+                max: a.real("max")?,
+            },
+            "Int32" => VarKind::Integer { start: a.integer("start")?, min: a.integer("min")?, max: a.integer("max")? },
+            "Boolean" => VarKind::Boolean { start: a.boolean("start")? },
+            "String" => VarKind::String { start: None },
+            "Enumeration" => {
+                let start =
+                    match a.parsed::<i64>("start", "a 64-bit integer")? {
+                        None => None,
+                        Some(v) => Some(i32::try_from(v).map_err(|_| {
+                            self.unsupported(pos, what("an Enumeration whose start does not fit 32 bits"))
+                        })?),
+                    };
+                VarKind::Enumeration { declared_type: a.string("declaredType"), start }
+            }
+            "Clock" => return Err(self.unsupported(pos, what("a Clock (clocks need event mode)"))),
+            "Float32" | "Int8" | "UInt8" | "Int16" | "UInt16" | "UInt32" | "Int64" | "UInt64" | "Binary" => {
+                return Err(self.unsupported(
+                    pos,
+                    what(&format!("{element}; the importer drives Float64, Int32, Boolean, String and Enumeration")),
+                ));
+            }
+            // Annotations and unknown extensions.
+            _ => return Ok(()),
+        };
+        let vr = a.required("valueReference")?;
+        let value_reference =
+            vr.trim().parse().map_err(|_| a.invalid("valueReference", vr, "an unsigned 32-bit integer"))?;
+        let causality = match a.get("causality").map(str::trim) {
+            Some("structuralParameter") => {
+                return Err(self.unsupported(pos, what("a structural parameter (configuration mode)")));
+            }
+            _ => a.enumerated("causality", Causality::from_xml, "a causality")?.unwrap_or(Causality::Local),
+        };
+        self.pending = Some(PendingVariable {
+            value_reference,
+            description: a.string("description"),
+            causality,
+            variability: a.enumerated("variability", Variability::from_xml, "a variability")?.unwrap_or(
+                if matches!(kind, VarKind::Real { .. }) { Variability::Continuous } else { Variability::Discrete },
+            ),
+            initial: a.enumerated("initial", Initial::from_xml, "exact, approx or calculated")?,
+            kind: Some(kind),
+            pos,
+            name,
+        });
+        Ok(())
+    }
+
+    /// FMI 3.0: value reference → position; a value reference is unique.
+    fn value_reference_index(&self) -> Result<std::collections::HashMap<u32, usize>, ImportError> {
+        let mut map = std::collections::HashMap::with_capacity(self.variables.len());
+        for (i, v) in self.variables.iter().enumerate() {
+            if let Some(j) = map.insert(v.value_reference, i) {
+                return Err(self.ctx.invalid(
+                    None,
+                    format!(
+                        "variables \"{}\" and \"{}\" share the value reference {}",
+                        self.variables[j].name, v.name, v.value_reference
+                    ),
+                ));
+            }
+        }
+        Ok(map)
     }
 
     fn variable_at(&self, index: usize, pos: usize, what: &str) -> Result<(usize, u32), ImportError> {
@@ -868,9 +1056,19 @@ impl<'x> Builder<'x> {
         let Some(header) = self.header.take() else {
             return Err(self.ctx.invalid(None, "no <fmiModelDescription> element".into()));
         };
+        let by_vr = if self.fmi3 { Some(self.value_reference_index()?) } else { None };
+        let resolve = |index: usize, pos: usize, what: &str| match &by_vr {
+            None => self.variable_at(index, pos, if what == "output" { "output index" } else { what }),
+            Some(map) => match u32::try_from(index).ok().and_then(|vr| map.get(&vr)) {
+                Some(&i) => Ok((i, self.variables[i].value_reference)),
+                None => {
+                    Err(self.ctx.invalid(Some(pos), format!("{what} {index} is not the value reference of a variable")))
+                }
+            },
+        };
         let mut outputs = Vec::with_capacity(self.outputs.len());
         for o in &self.outputs {
-            let (variable, value_reference) = self.variable_at(o.index, o.pos, "output index")?;
+            let (variable, value_reference) = resolve(o.index, o.pos, "output")?;
             let dependencies = match &o.dependencies {
                 None => None,
                 Some(deps) => {
@@ -889,7 +1087,7 @@ impl<'x> Builder<'x> {
                     }
                     let mut list = Vec::with_capacity(deps.len());
                     for (k, &d) in deps.iter().enumerate() {
-                        let (variable, value_reference) = self.variable_at(d, o.pos, "dependency")?;
+                        let (variable, value_reference) = resolve(d, o.pos, "dependency")?;
                         list.push(Dependency {
                             variable,
                             value_reference,

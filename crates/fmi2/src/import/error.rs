@@ -105,12 +105,23 @@ pub enum ImportError {
         /// The problem.
         message: String,
     },
-    /// `fmiVersion` is not 2.0.
+    /// `fmiVersion` is neither 2.0 nor 3.0.
     NotFmi2 {
         /// The modelDescription file.
         file: PathBuf,
         /// The version found.
         version: String,
+    },
+    /// The modelDescription declares something this importer cannot drive
+    /// (an FMI 3.0 array, clock, Binary or Float32 variable, a structural
+    /// parameter, ...); the FMU is refused before its code is loaded.
+    Unsupported {
+        /// The modelDescription file.
+        file: PathBuf,
+        /// 1-based line, where one applies.
+        line: Option<usize>,
+        /// What is not supported.
+        message: String,
     },
     /// The FMU does not support Co-Simulation (no `<CoSimulation>` element).
     NoCoSimulation {
@@ -166,7 +177,7 @@ pub enum ImportError {
         /// The problem.
         message: String,
     },
-    /// `fmi2Instantiate` returned NULL.
+    /// `fmi2Instantiate` (or `fmi3InstantiateCoSimulation`) returned NULL.
     Instantiate {
         /// The FMU.
         model: String,
@@ -214,7 +225,13 @@ impl fmt::Display for ImportError {
             }
             Self::InvalidModelDescription { file, line: None, message } => write!(f, "{}: {message}", file.display()),
             Self::NotFmi2 { file, version } => {
-                write!(f, "{}: fmiVersion is \"{version}\", this importer reads FMI 2.0 only", file.display())
+                write!(f, "{}: fmiVersion is \"{version}\", this importer reads FMI 2.0 and 3.0", file.display())
+            }
+            Self::Unsupported { file, line: Some(line), message } => {
+                write!(f, "{}:{line}: not supported by this importer: {message}", file.display())
+            }
+            Self::Unsupported { file, line: None, message } => {
+                write!(f, "{}: not supported by this importer: {message}", file.display())
             }
             Self::NoCoSimulation { file, model } => write!(
                 f,
@@ -246,7 +263,7 @@ impl fmt::Display for ImportError {
             }
             Self::InvalidArgument { message } => write!(f, "invalid argument: {message}"),
             Self::Instantiate { model, instance, messages } => {
-                write!(f, "fmi2Instantiate of FMU '{model}' as '{instance}' returned NULL")?;
+                write!(f, "instantiating FMU '{model}' as '{instance}' returned NULL")?;
                 match messages.last() {
                     Some(m) => write!(f, ": {m}"),
                     None => write!(f, " (no message logged)"),
@@ -309,7 +326,13 @@ impl fmt::Display for CallError {
         if self.refused {
             write!(f, "{} not called: ", self.function)?;
         } else {
-            write!(f, "{} returned {:?}: ", self.function, self.status)?;
+            // The enumerations of FMI 2.0 and 3.0 agree on OK..Fatal; name the caller's.
+            let status = format!("{:?}", self.status);
+            let status = match self.function.strip_prefix("fmi3") {
+                Some(_) => status.replacen("fmi2", "fmi3", 1),
+                None => status,
+            };
+            write!(f, "{} returned {status}: ", self.function)?;
         }
         match self.messages.last() {
             Some(m) => f.write_str(m),

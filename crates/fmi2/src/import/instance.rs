@@ -7,8 +7,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::error::{CallError, Fmi2Ok, ImportError};
 use super::functions::{Functions, RawStatus};
-use super::logger::{Env, LogMessage};
-use super::{Fmu, Inner, ModelDescription, VarKind};
+use super::functions3::{Fmi3BoolOut, Fmi3String, Functions3};
+use super::logger::{Env, LogMessage, log_message3};
+use super::{Api, Fmu, Inner, ModelDescription, VarKind};
 use crate::types::{
     FMI2_FALSE, FMI2_TRUE, fmi2Boolean, fmi2Byte, fmi2Component, fmi2FMUstate, fmi2Status, fmi2StatusKind, fmi2String,
     fmi2Type,
@@ -31,6 +32,12 @@ pub struct Instance {
     id: u64,
     /// FMU states taken and not freed yet: freed on drop.
     states: Vec<fmi2FMUstate>,
+    /// FMI 3.0: tolerance, start and stop time given to `setup_experiment`,
+    /// passed on by `fmi3EnterInitializationMode`.
+    experiment: (Option<f64>, f64, Option<f64>),
+    /// FMI 3.0: value references of Enumeration variables, sorted (they are
+    /// read and written with the Int64 functions).
+    enumerations: Vec<u32>,
 }
 
 // SAFETY: FMI 2.0 binds an instance to no thread; its functions may be called
@@ -90,6 +97,22 @@ fn length_mismatch(function: &'static str, what: &str, n_vr: usize, n_values: us
 /// A stack buffer for small arrays of C ints, a heap one for large.
 const SMALL: usize = 32;
 
+/// The error of a call FMI 3.0 has no counterpart of.
+#[cold]
+fn not_in_fmi3(function: &'static str) -> CallError {
+    CallError::refused(
+        function,
+        format!("{function} is an FMI 2.0 call and this is an FMI 3.0 instance, which has none"),
+    )
+}
+
+/// Chooses the function name of the instance's version, for messages.
+macro_rules! pick {
+    ($self:ident, $f2:literal, $f3:literal) => {
+        if $self.inner.fmi_version() == 3 { $f3 } else { $f2 }
+    };
+}
+
 impl Instance {
     pub(crate) fn new(inner: Arc<Inner>, instance_name: &str, logging_on: bool) -> Result<Self, ImportError> {
         let only_once =
@@ -117,16 +140,38 @@ impl Instance {
         // SAFETY: every pointer argument is a NUL-terminated string or the
         // callbacks struct, all alive until after fmi2FreeInstance (the strings
         // in `Inner` and `Env`, the callbacks in `Env`).
-        let component = unsafe {
-            (inner.functions.fmi2Instantiate)(
-                env_ref.instance_name.as_ptr(),
-                fmi2Type::fmi2CoSimulation as c_int,
-                inner.guid_c.as_ptr(),
-                inner.resource_uri_c.as_ptr(),
-                &env_ref.callbacks,
-                FMI2_FALSE,
-                if logging_on { FMI2_TRUE } else { FMI2_FALSE },
-            )
+        let component = match &inner.api {
+            // SAFETY: see above.
+            Api::Fmi2(f) => unsafe {
+                (f.fmi2Instantiate)(
+                    env_ref.instance_name.as_ptr(),
+                    fmi2Type::fmi2CoSimulation as c_int,
+                    inner.guid_c.as_ptr(),
+                    inner.resource_location_c.as_ptr(),
+                    &env_ref.callbacks,
+                    FMI2_FALSE,
+                    if logging_on { FMI2_TRUE } else { FMI2_FALSE },
+                )
+            },
+            // SAFETY: the strings and `env` (the instanceEnvironment the logger
+            // gets back) live until after fmi3FreeInstance; no intermediate
+            // variables are requested (NULL, 0), no intermediate update callback.
+            Api::Fmi3(f) => unsafe {
+                (f.fmi3InstantiateCoSimulation)(
+                    env_ref.instance_name.as_ptr(),
+                    inner.guid_c.as_ptr(),
+                    inner.resource_location_c.as_ptr(),
+                    false,
+                    logging_on,
+                    false,
+                    false,
+                    ptr::null(),
+                    0,
+                    env.as_ptr().cast(),
+                    Some(log_message3),
+                    None,
+                )
+            },
         };
         if component.is_null() {
             let messages = env_ref.texts_since(mark);
@@ -135,7 +180,23 @@ impl Instance {
             release(&inner);
             return Err(ImportError::Instantiate { model, instance: instance_name.to_owned(), messages });
         }
-        Ok(Self { component, env, inner, id: NEXT_ID.fetch_add(1, Ordering::Relaxed), states: Vec::new() })
+        let mut enumerations: Vec<u32> = inner
+            .description
+            .variables
+            .iter()
+            .filter(|v| matches!(v.kind, VarKind::Enumeration { .. }))
+            .map(|v| v.value_reference)
+            .collect();
+        enumerations.sort_unstable();
+        Ok(Self {
+            component,
+            env,
+            inner,
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            states: Vec::new(),
+            experiment: (None, 0.0, None),
+            enumerations,
+        })
     }
 
     #[inline]
@@ -144,9 +205,15 @@ impl Instance {
         unsafe { self.env.as_ref() }
     }
 
+    /// The FMI 2.0 functions, or the refusal of `function` on an FMI 3.0 instance.
     #[inline]
-    fn f(&self) -> &Functions {
-        &self.inner.functions
+    fn f2(&self, function: &'static str) -> Result<&Functions, CallError> {
+        self.inner.functions2().ok_or_else(|| not_in_fmi3(function))
+    }
+
+    #[inline]
+    fn api(&self) -> &Api {
+        &self.inner.api
     }
 
     /// Turns a raw status into the result of a call.
@@ -163,8 +230,12 @@ impl Instance {
     #[inline(never)]
     fn failure(&self, function: &'static str, mark: u64, status: RawStatus) -> CallError {
         let mut messages = self.env().texts_since(mark);
-        let status = fmi2Status::from_raw(status).unwrap_or_else(|| {
-            messages.push(format!("{function} returned {status}, which is not an fmi2Status"));
+        // fmi3Status has no Pending (5).
+        let fmi3 = self.inner.fmi_version() == 3;
+        let known = if fmi3 && status > 4 { None } else { fmi2Status::from_raw(status) };
+        let status = known.unwrap_or_else(|| {
+            let kind = if fmi3 { "fmi3Status" } else { "fmi2Status" };
+            messages.push(format!("{function} returned {status}, which is not an {kind}"));
             fmi2Status::fmi2Error
         });
         CallError { function, status, messages, refused: false }
@@ -186,7 +257,8 @@ impl Instance {
         }
     }
 
-    /// Runs a call that takes only the component.
+    /// Runs a call that takes only the component (both versions' such
+    /// functions have this ABI: a `void*` in, an `int` status out).
     #[inline]
     fn simple(
         &mut self,
@@ -210,9 +282,25 @@ impl Instance {
         self.component
     }
 
-    /// The FMU's functions.
+    /// The FMU's FMI 2.0 functions.
+    ///
+    /// # Panics
+    /// On an FMI 3.0 instance (see [`Instance::fmi_version`], [`Instance::functions3`]).
     pub fn functions(&self) -> &Functions {
-        self.f()
+        self.inner.functions2().expect("Instance::functions called on an FMI 3.0 instance; use Instance::functions3")
+    }
+
+    /// The FMU's FMI 3.0 functions, if it is an FMI 3.0 instance.
+    pub fn functions3(&self) -> Option<&Functions3> {
+        match self.api() {
+            Api::Fmi3(f) => Some(f),
+            Api::Fmi2(_) => None,
+        }
+    }
+
+    /// The major version of FMI the instance speaks: 2 or 3.
+    pub fn fmi_version(&self) -> u8 {
+        self.inner.fmi_version()
     }
 
     /// The FMU's model description.
@@ -235,40 +323,53 @@ impl Instance {
         self.env().take_messages()
     }
 
-    /// `fmi2SetDebugLogging`: logging on or off, for `categories` (all if empty).
+    /// `fmi2SetDebugLogging` (`fmi3SetDebugLogging`): logging on or off, for
+    /// `categories` (all if empty).
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2SetDebugLogging";
+        let name = pick!(self, "fmi2SetDebugLogging", "fmi3SetDebugLogging");
         let owned: Vec<CString> = categories
             .iter()
             .map(|c| CString::new(*c))
             .collect::<Result<_, _>>()
-            .map_err(|_| CallError::refused(F, "a category contains a NUL byte".into()))?;
+            .map_err(|_| CallError::refused(name, "a category contains a NUL byte".into()))?;
         let ptrs: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
         let mark = self.env().mark();
-        // SAFETY: live component; `ptrs` holds `ptrs.len()` NUL-terminated strings.
-        let s = unsafe {
-            (self.f().fmi2SetDebugLogging)(
-                self.component,
-                if logging_on { FMI2_TRUE } else { FMI2_FALSE },
-                ptrs.len(),
-                ptrs.as_ptr(),
-            )
+        let s = match self.api() {
+            // SAFETY: live component; `ptrs` holds `ptrs.len()` NUL-terminated strings.
+            Api::Fmi2(f) => unsafe {
+                (f.fmi2SetDebugLogging)(
+                    self.component,
+                    if logging_on { FMI2_TRUE } else { FMI2_FALSE },
+                    ptrs.len(),
+                    ptrs.as_ptr(),
+                )
+            },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe { (f.fmi3SetDebugLogging)(self.component, logging_on, ptrs.len(), ptrs.as_ptr()) },
         };
-        self.finish(F, mark, s)
+        self.finish(name, mark, s)
     }
 
-    /// `fmi2SetupExperiment`.
+    /// `fmi2SetupExperiment`. On an FMI 3.0 instance, which has no such call,
+    /// the values are kept for `fmi3EnterInitializationMode`.
     pub fn setup_experiment(
         &mut self,
         tolerance: Option<f64>,
         start_time: f64,
         stop_time: Option<f64>,
     ) -> Result<Fmi2Ok, CallError> {
+        let f = match self.api() {
+            Api::Fmi2(f) => f.fmi2SetupExperiment,
+            Api::Fmi3(_) => {
+                self.experiment = (tolerance, start_time, stop_time);
+                return Ok(Fmi2Ok::Ok);
+            }
+        };
         let mark = self.env().mark();
         let flag = |o: Option<f64>| if o.is_some() { FMI2_TRUE } else { FMI2_FALSE };
         // SAFETY: live component; plain values.
         let s = unsafe {
-            (self.f().fmi2SetupExperiment)(
+            f(
                 self.component,
                 flag(tolerance),
                 tolerance.unwrap_or(0.0),
@@ -280,37 +381,75 @@ impl Instance {
         self.finish("fmi2SetupExperiment", mark, s)
     }
 
-    /// `fmi2EnterInitializationMode`.
+    /// `fmi2EnterInitializationMode`; on FMI 3.0 `fmi3EnterInitializationMode`
+    /// with the tolerance, start and stop time of [`Instance::setup_experiment`].
     pub fn enter_initialization_mode(&mut self) -> Result<Fmi2Ok, CallError> {
-        let f = self.f().fmi2EnterInitializationMode;
-        self.simple("fmi2EnterInitializationMode", f)
+        match self.api() {
+            Api::Fmi2(f) => {
+                let f = f.fmi2EnterInitializationMode;
+                self.simple("fmi2EnterInitializationMode", f)
+            }
+            Api::Fmi3(f) => {
+                let f = f.fmi3EnterInitializationMode;
+                let (tolerance, start, stop) = self.experiment;
+                let mark = self.env().mark();
+                // SAFETY: live component; plain values.
+                let s = unsafe {
+                    f(
+                        self.component,
+                        tolerance.is_some(),
+                        tolerance.unwrap_or(0.0),
+                        start,
+                        stop.is_some(),
+                        stop.unwrap_or(0.0),
+                    )
+                };
+                self.finish("fmi3EnterInitializationMode", mark, s)
+            }
+        }
     }
 
-    /// `fmi2ExitInitializationMode`.
+    /// `fmi2ExitInitializationMode` (`fmi3ExitInitializationMode`).
     pub fn exit_initialization_mode(&mut self) -> Result<Fmi2Ok, CallError> {
-        let f = self.f().fmi2ExitInitializationMode;
-        self.simple("fmi2ExitInitializationMode", f)
+        let (name, f) = match self.api() {
+            Api::Fmi2(f) => ("fmi2ExitInitializationMode", f.fmi2ExitInitializationMode),
+            Api::Fmi3(f) => ("fmi3ExitInitializationMode", f.fmi3ExitInitializationMode),
+        };
+        self.simple(name, f)
     }
 
-    /// `fmi2Terminate`.
+    /// `fmi2Terminate` (`fmi3Terminate`).
     pub fn terminate(&mut self) -> Result<Fmi2Ok, CallError> {
-        let f = self.f().fmi2Terminate;
-        self.simple("fmi2Terminate", f)
+        let (name, f) = match self.api() {
+            Api::Fmi2(f) => ("fmi2Terminate", f.fmi2Terminate),
+            Api::Fmi3(f) => ("fmi3Terminate", f.fmi3Terminate),
+        };
+        self.simple(name, f)
     }
 
-    /// `fmi2Reset`.
+    /// `fmi2Reset` (`fmi3Reset`).
     pub fn reset(&mut self) -> Result<Fmi2Ok, CallError> {
-        let f = self.f().fmi2Reset;
-        self.simple("fmi2Reset", f)
+        let (name, f) = match self.api() {
+            Api::Fmi2(f) => ("fmi2Reset", f.fmi2Reset),
+            Api::Fmi3(f) => ("fmi3Reset", f.fmi3Reset),
+        };
+        self.simple(name, f)
     }
 
-    /// `fmi2CancelStep`.
+    /// `fmi2CancelStep` (FMI 2.0 only).
     pub fn cancel_step(&mut self) -> Result<Fmi2Ok, CallError> {
-        let f = self.f().fmi2CancelStep;
+        let f = self.f2("fmi2CancelStep")?.fmi2CancelStep;
         self.simple("fmi2CancelStep", f)
     }
 
     /// `fmi2DoStep` from `current_communication_point` over `step_size`.
+    ///
+    /// On FMI 3.0, `fmi3DoStep`: the instance was made without event mode and
+    /// early return, so `eventHandlingNeeded` has nothing to enter and is
+    /// ignored, while `earlyReturn` (the step did not reach its end) and
+    /// `terminateSimulation` (the FMU asks to stop) end the step with an error
+    /// of status `fmi2Discard` naming `lastSuccessfulTime`: the master must
+    /// not go on as if the step had been taken.
     #[inline]
     pub fn do_step(
         &mut self,
@@ -319,117 +458,282 @@ impl Instance {
         no_set_fmu_state_prior_to_current_point: bool,
     ) -> Result<Fmi2Ok, CallError> {
         let mark = self.env().mark();
-        // SAFETY: live component; plain values.
-        let s = unsafe {
-            (self.f().fmi2DoStep)(
-                self.component,
-                current_communication_point,
-                step_size,
-                if no_set_fmu_state_prior_to_current_point { FMI2_TRUE } else { FMI2_FALSE },
-            )
-        };
-        self.finish("fmi2DoStep", mark, s)
+        match self.api() {
+            Api::Fmi2(f) => {
+                // SAFETY: live component; plain values.
+                let s = unsafe {
+                    (f.fmi2DoStep)(
+                        self.component,
+                        current_communication_point,
+                        step_size,
+                        if no_set_fmu_state_prior_to_current_point { FMI2_TRUE } else { FMI2_FALSE },
+                    )
+                };
+                self.finish("fmi2DoStep", mark, s)
+            }
+            Api::Fmi3(f) => {
+                const F: &str = "fmi3DoStep";
+                let mut event: Fmi3BoolOut = 0;
+                let mut terminate: Fmi3BoolOut = 0;
+                let mut early: Fmi3BoolOut = 0;
+                let mut last = f64::NAN;
+                // SAFETY: live component; plain values and four valid out-parameters.
+                let s = unsafe {
+                    (f.fmi3DoStep)(
+                        self.component,
+                        current_communication_point,
+                        step_size,
+                        no_set_fmu_state_prior_to_current_point,
+                        &mut event,
+                        &mut terminate,
+                        &mut early,
+                        &mut last,
+                    )
+                };
+                let ok = self.finish(F, mark, s)?;
+                if terminate != 0 || early != 0 {
+                    return Err(self.step_cut_short(
+                        mark,
+                        terminate != 0,
+                        current_communication_point + step_size,
+                        last,
+                    ));
+                }
+                Ok(ok)
+            }
+        }
     }
 
-    /// `fmi2GetReal`: `values[i]` receives the variable `vr[i]`.
+    #[cold]
+    #[inline(never)]
+    fn step_cut_short(&self, mark: u64, terminate: bool, target: f64, last: f64) -> CallError {
+        let mut messages = self.env().texts_since(mark);
+        messages.push(if terminate {
+            format!(
+                "fmi3DoStep set terminateSimulation: the FMU asks to end the simulation (lastSuccessfulTime {last})"
+            )
+        } else {
+            format!("fmi3DoStep returned early at {last} instead of {target}, although early return was not allowed")
+        });
+        CallError { function: "fmi3DoStep", status: fmi2Status::fmi2Discard, messages, refused: false }
+    }
+
+    /// `fmi2GetReal` (`fmi3GetFloat64`): `values[i]` receives the variable `vr[i]`.
     #[inline]
     pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2GetReal";
-        same_len(F, "values", vr.len(), values.len())?;
+        let name = pick!(self, "fmi2GetReal", "fmi3GetFloat64");
+        same_len(name, "values", vr.len(), values.len())?;
         let mark = self.env().mark();
-        // SAFETY: live component; `vr` and `values` both hold `vr.len()` elements.
-        let s = unsafe { (self.f().fmi2GetReal)(self.component, vr.as_ptr(), vr.len(), values.as_mut_ptr()) };
-        self.finish(F, mark, s)
+        let n = vr.len();
+        let s = match self.api() {
+            // SAFETY: live component; `vr` and `values` both hold `n` elements.
+            Api::Fmi2(f) => unsafe { (f.fmi2GetReal)(self.component, vr.as_ptr(), n, values.as_mut_ptr()) },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe { (f.fmi3GetFloat64)(self.component, vr.as_ptr(), n, values.as_mut_ptr(), n) },
+        };
+        self.finish(name, mark, s)
     }
 
-    /// `fmi2SetReal`: sets the variable `vr[i]` to `values[i]`.
+    /// `fmi2SetReal` (`fmi3SetFloat64`): sets the variable `vr[i]` to `values[i]`.
     #[inline]
     pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2SetReal";
-        same_len(F, "values", vr.len(), values.len())?;
+        let name = pick!(self, "fmi2SetReal", "fmi3SetFloat64");
+        same_len(name, "values", vr.len(), values.len())?;
         let mark = self.env().mark();
-        // SAFETY: live component; `vr` and `values` both hold `vr.len()` elements.
-        let s = unsafe { (self.f().fmi2SetReal)(self.component, vr.as_ptr(), vr.len(), values.as_ptr()) };
-        self.finish(F, mark, s)
+        let n = vr.len();
+        let s = match self.api() {
+            // SAFETY: live component; `vr` and `values` both hold `n` elements.
+            Api::Fmi2(f) => unsafe { (f.fmi2SetReal)(self.component, vr.as_ptr(), n, values.as_ptr()) },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe { (f.fmi3SetFloat64)(self.component, vr.as_ptr(), n, values.as_ptr(), n) },
+        };
+        self.finish(name, mark, s)
     }
 
-    /// `fmi2GetInteger` (also for Enumeration variables).
+    /// Whether a call on these value references needs the FMI 3.0 Int64
+    /// functions for some (Enumeration variables).
+    #[inline]
+    fn has_enumeration(&self, vr: &[u32]) -> bool {
+        !self.enumerations.is_empty() && vr.iter().any(|r| self.enumerations.binary_search(r).is_ok())
+    }
+
+    /// `fmi2GetInteger` (also for Enumeration variables); on FMI 3.0
+    /// `fmi3GetInt32`, and `fmi3GetInt64` for Enumeration variables (one call
+    /// per value when a batch mixes them).
     #[inline]
     pub fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2GetInteger";
-        same_len(F, "values", vr.len(), values.len())?;
+        let name = pick!(self, "fmi2GetInteger", "fmi3GetInt32");
+        same_len(name, "values", vr.len(), values.len())?;
         let mark = self.env().mark();
-        // SAFETY: live component; `vr` and `values` both hold `vr.len()` elements.
-        let s = unsafe { (self.f().fmi2GetInteger)(self.component, vr.as_ptr(), vr.len(), values.as_mut_ptr()) };
-        self.finish(F, mark, s)
+        let f = match self.api() {
+            Api::Fmi2(f) => {
+                // SAFETY: live component; `vr` and `values` both hold `vr.len()` elements.
+                let s = unsafe { (f.fmi2GetInteger)(self.component, vr.as_ptr(), vr.len(), values.as_mut_ptr()) };
+                return self.finish(name, mark, s);
+            }
+            Api::Fmi3(f) => *f,
+        };
+        if !self.has_enumeration(vr) {
+            // SAFETY: live component; `vr` and `values` both hold `vr.len()` elements.
+            let s = unsafe { (f.fmi3GetInt32)(self.component, vr.as_ptr(), vr.len(), values.as_mut_ptr(), vr.len()) };
+            return self.finish(name, mark, s);
+        }
+        let mut worst = Fmi2Ok::Ok;
+        for (r, v) in vr.iter().zip(values.iter_mut()) {
+            let ok = if self.enumerations.binary_search(r).is_ok() {
+                let mut wide = 0i64;
+                // SAFETY: live component; one value reference, one value.
+                let s = unsafe { (f.fmi3GetInt64)(self.component, r, 1, &mut wide, 1) };
+                let ok = self.finish("fmi3GetInt64", mark, s)?;
+                *v = i32::try_from(wide).map_err(|_| {
+                    self.bad_result("fmi3GetInt64", mark, format!("gave {wide} for Enumeration {r}, beyond 32 bits"))
+                })?;
+                ok
+            } else {
+                // SAFETY: live component; one value reference, one value.
+                let s = unsafe { (f.fmi3GetInt32)(self.component, r, 1, v, 1) };
+                self.finish(name, mark, s)?
+            };
+            if ok == Fmi2Ok::Warning {
+                worst = ok;
+            }
+        }
+        Ok(worst)
     }
 
-    /// `fmi2SetInteger` (also for Enumeration variables).
+    /// `fmi2SetInteger` (also for Enumeration variables); on FMI 3.0
+    /// `fmi3SetInt32`, and `fmi3SetInt64` for Enumeration variables.
     #[inline]
     pub fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2SetInteger";
-        same_len(F, "values", vr.len(), values.len())?;
+        let name = pick!(self, "fmi2SetInteger", "fmi3SetInt32");
+        same_len(name, "values", vr.len(), values.len())?;
         let mark = self.env().mark();
-        // SAFETY: live component; `vr` and `values` both hold `vr.len()` elements.
-        let s = unsafe { (self.f().fmi2SetInteger)(self.component, vr.as_ptr(), vr.len(), values.as_ptr()) };
-        self.finish(F, mark, s)
+        let f = match self.api() {
+            Api::Fmi2(f) => {
+                // SAFETY: live component; `vr` and `values` both hold `vr.len()` elements.
+                let s = unsafe { (f.fmi2SetInteger)(self.component, vr.as_ptr(), vr.len(), values.as_ptr()) };
+                return self.finish(name, mark, s);
+            }
+            Api::Fmi3(f) => *f,
+        };
+        if !self.has_enumeration(vr) {
+            // SAFETY: live component; `vr` and `values` both hold `vr.len()` elements.
+            let s = unsafe { (f.fmi3SetInt32)(self.component, vr.as_ptr(), vr.len(), values.as_ptr(), vr.len()) };
+            return self.finish(name, mark, s);
+        }
+        let mut worst = Fmi2Ok::Ok;
+        for (r, v) in vr.iter().zip(values) {
+            let ok = if self.enumerations.binary_search(r).is_ok() {
+                let wide = i64::from(*v);
+                // SAFETY: live component; one value reference, one value.
+                let s = unsafe { (f.fmi3SetInt64)(self.component, r, 1, &wide, 1) };
+                self.finish("fmi3SetInt64", mark, s)?
+            } else {
+                // SAFETY: live component; one value reference, one value.
+                let s = unsafe { (f.fmi3SetInt32)(self.component, r, 1, v, 1) };
+                self.finish(name, mark, s)?
+            };
+            if ok == Fmi2Ok::Warning {
+                worst = ok;
+            }
+        }
+        Ok(worst)
     }
 
-    /// `fmi2GetBoolean`; allocates only for more than 32 values.
+    /// `fmi2GetBoolean` (`fmi3GetBoolean`); allocates only for more than 32 values.
     pub fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2GetBoolean";
-        same_len(F, "values", vr.len(), values.len())?;
-        let mut stack = [FMI2_FALSE; SMALL];
-        let mut heap = Vec::new();
-        let buf: &mut [fmi2Boolean] = if vr.len() <= SMALL {
-            &mut stack[..vr.len()]
-        } else {
-            heap.resize(vr.len(), FMI2_FALSE);
-            &mut heap
-        };
+        let name = pick!(self, "fmi2GetBoolean", "fmi3GetBoolean");
+        same_len(name, "values", vr.len(), values.len())?;
+        let n = vr.len();
         let mark = self.env().mark();
-        // SAFETY: live component; `vr` and `buf` both hold `vr.len()` elements.
-        let s = unsafe { (self.f().fmi2GetBoolean)(self.component, vr.as_ptr(), vr.len(), buf.as_mut_ptr()) };
-        let ok = self.finish(F, mark, s)?;
-        for (v, b) in values.iter_mut().zip(buf.iter()) {
-            *v = *b != FMI2_FALSE;
-        }
+        let ok = match self.api() {
+            Api::Fmi2(f) => {
+                let mut stack = [FMI2_FALSE; SMALL];
+                let mut heap = Vec::new();
+                let buf: &mut [fmi2Boolean] = if n <= SMALL {
+                    &mut stack[..n]
+                } else {
+                    heap.resize(n, FMI2_FALSE);
+                    &mut heap
+                };
+                // SAFETY: live component; `vr` and `buf` both hold `n` elements.
+                let s = unsafe { (f.fmi2GetBoolean)(self.component, vr.as_ptr(), n, buf.as_mut_ptr()) };
+                let ok = self.finish(name, mark, s)?;
+                for (v, b) in values.iter_mut().zip(buf.iter()) {
+                    *v = *b != FMI2_FALSE;
+                }
+                ok
+            }
+            Api::Fmi3(f) => {
+                // Bytes, not `bool`: the FMU may store any byte.
+                let mut stack = [0 as Fmi3BoolOut; SMALL];
+                let mut heap = Vec::new();
+                let buf: &mut [Fmi3BoolOut] = if n <= SMALL {
+                    &mut stack[..n]
+                } else {
+                    heap.resize(n, 0);
+                    &mut heap
+                };
+                // SAFETY: live component; `vr` and `buf` both hold `n` elements.
+                let s = unsafe { (f.fmi3GetBoolean)(self.component, vr.as_ptr(), n, buf.as_mut_ptr(), n) };
+                let ok = self.finish(name, mark, s)?;
+                for (v, b) in values.iter_mut().zip(buf.iter()) {
+                    *v = *b != 0;
+                }
+                ok
+            }
+        };
         Ok(ok)
     }
 
-    /// `fmi2SetBoolean`; allocates only for more than 32 values.
+    /// `fmi2SetBoolean` (`fmi3SetBoolean`); allocates only for more than 32
+    /// values of FMI 2.0.
     pub fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2SetBoolean";
-        same_len(F, "values", vr.len(), values.len())?;
-        let mut stack = [FMI2_FALSE; SMALL];
-        let mut heap = Vec::new();
-        let buf: &mut [fmi2Boolean] = if vr.len() <= SMALL {
-            &mut stack[..vr.len()]
-        } else {
-            heap.resize(vr.len(), FMI2_FALSE);
-            &mut heap
-        };
-        for (b, v) in buf.iter_mut().zip(values) {
-            *b = if *v { FMI2_TRUE } else { FMI2_FALSE };
-        }
+        let name = pick!(self, "fmi2SetBoolean", "fmi3SetBoolean");
+        same_len(name, "values", vr.len(), values.len())?;
+        let n = vr.len();
         let mark = self.env().mark();
-        // SAFETY: live component; `vr` and `buf` both hold `vr.len()` elements.
-        let s = unsafe { (self.f().fmi2SetBoolean)(self.component, vr.as_ptr(), vr.len(), buf.as_ptr()) };
-        self.finish(F, mark, s)
+        let s = match self.api() {
+            Api::Fmi2(f) => {
+                let mut stack = [FMI2_FALSE; SMALL];
+                let mut heap = Vec::new();
+                let buf: &mut [fmi2Boolean] = if n <= SMALL {
+                    &mut stack[..n]
+                } else {
+                    heap.resize(n, FMI2_FALSE);
+                    &mut heap
+                };
+                for (b, v) in buf.iter_mut().zip(values) {
+                    *b = if *v { FMI2_TRUE } else { FMI2_FALSE };
+                }
+                // SAFETY: live component; `vr` and `buf` both hold `n` elements.
+                unsafe { (f.fmi2SetBoolean)(self.component, vr.as_ptr(), n, buf.as_ptr()) }
+            }
+            // SAFETY: live component; a Rust `bool` is a C `bool`; both slices hold `n` elements.
+            Api::Fmi3(f) => unsafe { (f.fmi3SetBoolean)(self.component, vr.as_ptr(), n, values.as_ptr(), n) },
+        };
+        self.finish(name, mark, s)
     }
 
-    /// `fmi2GetString`: the strings are copied before the next call.
+    /// `fmi2GetString` (`fmi3GetString`): the strings are copied before the next call.
     pub fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>, CallError> {
-        const F: &str = "fmi2GetString";
-        let mut ptrs: Vec<fmi2String> = vec![ptr::null(); vr.len()];
+        let name = pick!(self, "fmi2GetString", "fmi3GetString");
+        let n = vr.len();
+        let mut ptrs: Vec<fmi2String> = vec![ptr::null(); n];
         let mark = self.env().mark();
-        // SAFETY: live component; `vr` and `ptrs` both hold `vr.len()` elements.
-        let s = unsafe { (self.f().fmi2GetString)(self.component, vr.as_ptr(), vr.len(), ptrs.as_mut_ptr()) };
-        self.finish(F, mark, s)?;
-        let mut out = Vec::with_capacity(vr.len());
+        let s = match self.api() {
+            // SAFETY: live component; `vr` and `ptrs` both hold `n` elements.
+            Api::Fmi2(f) => unsafe { (f.fmi2GetString)(self.component, vr.as_ptr(), n, ptrs.as_mut_ptr()) },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe {
+                (f.fmi3GetString)(self.component, vr.as_ptr(), n, ptrs.as_mut_ptr().cast::<Fmi3String>(), n)
+            },
+        };
+        self.finish(name, mark, s)?;
+        let mut out = Vec::with_capacity(n);
         for (p, r) in ptrs.iter().zip(vr) {
             if p.is_null() {
-                return Err(self.bad_result(F, mark, format!("gave NULL for value reference {r}")));
+                return Err(self.bad_result(name, mark, format!("gave NULL for value reference {r}")));
             }
             // SAFETY: a non-NULL result is a NUL-terminated string, valid until
             // the next call into the instance; it is copied now.
@@ -438,24 +742,30 @@ impl Instance {
         Ok(out)
     }
 
-    /// `fmi2SetString`.
+    /// `fmi2SetString` (`fmi3SetString`).
     pub fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2SetString";
-        same_len(F, "values", vr.len(), values.len())?;
+        let name = pick!(self, "fmi2SetString", "fmi3SetString");
+        same_len(name, "values", vr.len(), values.len())?;
         let owned: Vec<CString> = values
             .iter()
             .map(|v| CString::new(*v))
             .collect::<Result<_, _>>()
-            .map_err(|_| CallError::refused(F, "a value contains a NUL byte".into()))?;
+            .map_err(|_| CallError::refused(name, "a value contains a NUL byte".into()))?;
         let ptrs: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        let n = vr.len();
         let mark = self.env().mark();
-        // SAFETY: live component; `vr` and `ptrs` both hold `vr.len()` elements,
-        // each a NUL-terminated string alive during the call.
-        let s = unsafe { (self.f().fmi2SetString)(self.component, vr.as_ptr(), vr.len(), ptrs.as_ptr()) };
-        self.finish(F, mark, s)
+        let s = match self.api() {
+            // SAFETY: live component; `vr` and `ptrs` both hold `n` elements,
+            // each a NUL-terminated string alive during the call.
+            Api::Fmi2(f) => unsafe { (f.fmi2SetString)(self.component, vr.as_ptr(), n, ptrs.as_ptr()) },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe { (f.fmi3SetString)(self.component, vr.as_ptr(), n, ptrs.as_ptr(), n) },
+        };
+        self.finish(name, mark, s)
     }
 
-    /// `fmi2GetDirectionalDerivative`: `dv_unknown` = ∂unknown/∂known · `dv_known`.
+    /// `fmi2GetDirectionalDerivative` (`fmi3GetDirectionalDerivative`):
+    /// `dv_unknown` = ∂unknown/∂known · `dv_known`.
     pub fn get_directional_derivative(
         &mut self,
         unknown: &[u32],
@@ -463,26 +773,42 @@ impl Instance {
         dv_known: &[f64],
         dv_unknown: &mut [f64],
     ) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2GetDirectionalDerivative";
-        same_len(F, "seed values (dvKnown)", known.len(), dv_known.len())?;
-        same_len(F, "result values (dvUnknown)", unknown.len(), dv_unknown.len())?;
+        let name = pick!(self, "fmi2GetDirectionalDerivative", "fmi3GetDirectionalDerivative");
+        same_len(name, "seed values (dvKnown)", known.len(), dv_known.len())?;
+        same_len(name, "result values (dvUnknown)", unknown.len(), dv_unknown.len())?;
         let mark = self.env().mark();
-        // SAFETY: live component; each array holds the length passed with it.
-        let s = unsafe {
-            (self.f().fmi2GetDirectionalDerivative)(
-                self.component,
-                unknown.as_ptr(),
-                unknown.len(),
-                known.as_ptr(),
-                known.len(),
-                dv_known.as_ptr(),
-                dv_unknown.as_mut_ptr(),
-            )
+        let s = match self.api() {
+            // SAFETY: live component; each array holds the length passed with it.
+            Api::Fmi2(f) => unsafe {
+                (f.fmi2GetDirectionalDerivative)(
+                    self.component,
+                    unknown.as_ptr(),
+                    unknown.len(),
+                    known.as_ptr(),
+                    known.len(),
+                    dv_known.as_ptr(),
+                    dv_unknown.as_mut_ptr(),
+                )
+            },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe {
+                (f.fmi3GetDirectionalDerivative)(
+                    self.component,
+                    unknown.as_ptr(),
+                    unknown.len(),
+                    known.as_ptr(),
+                    known.len(),
+                    dv_known.as_ptr(),
+                    dv_known.len(),
+                    dv_unknown.as_mut_ptr(),
+                    dv_unknown.len(),
+                )
+            },
         };
-        self.finish(F, mark, s)
+        self.finish(name, mark, s)
     }
 
-    /// `fmi2SetRealInputDerivatives`.
+    /// `fmi2SetRealInputDerivatives` (FMI 2.0 only).
     pub fn set_real_input_derivatives(
         &mut self,
         vr: &[u32],
@@ -490,92 +816,95 @@ impl Instance {
         values: &[f64],
     ) -> Result<Fmi2Ok, CallError> {
         const F: &str = "fmi2SetRealInputDerivatives";
+        let f = self.f2(F)?.fmi2SetRealInputDerivatives;
         same_len(F, "orders", vr.len(), order.len())?;
         same_len(F, "values", vr.len(), values.len())?;
         let mark = self.env().mark();
         // SAFETY: live component; all three arrays hold `vr.len()` elements.
-        let s = unsafe {
-            (self.f().fmi2SetRealInputDerivatives)(
-                self.component,
-                vr.as_ptr(),
-                vr.len(),
-                order.as_ptr(),
-                values.as_ptr(),
-            )
-        };
+        let s = unsafe { f(self.component, vr.as_ptr(), vr.len(), order.as_ptr(), values.as_ptr()) };
         self.finish(F, mark, s)
     }
 
-    /// `fmi2GetRealOutputDerivatives`.
+    /// `fmi2GetRealOutputDerivatives` (`fmi3GetOutputDerivatives`).
     pub fn get_real_output_derivatives(
         &mut self,
         vr: &[u32],
         order: &[i32],
         values: &mut [f64],
     ) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2GetRealOutputDerivatives";
-        same_len(F, "orders", vr.len(), order.len())?;
-        same_len(F, "values", vr.len(), values.len())?;
+        let name = pick!(self, "fmi2GetRealOutputDerivatives", "fmi3GetOutputDerivatives");
+        same_len(name, "orders", vr.len(), order.len())?;
+        same_len(name, "values", vr.len(), values.len())?;
+        let n = vr.len();
         let mark = self.env().mark();
-        // SAFETY: live component; all three arrays hold `vr.len()` elements.
-        let s = unsafe {
-            (self.f().fmi2GetRealOutputDerivatives)(
-                self.component,
-                vr.as_ptr(),
-                vr.len(),
-                order.as_ptr(),
-                values.as_mut_ptr(),
-            )
+        let s = match self.api() {
+            // SAFETY: live component; all three arrays hold `n` elements.
+            Api::Fmi2(f) => unsafe {
+                (f.fmi2GetRealOutputDerivatives)(self.component, vr.as_ptr(), n, order.as_ptr(), values.as_mut_ptr())
+            },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe {
+                (f.fmi3GetOutputDerivatives)(self.component, vr.as_ptr(), n, order.as_ptr(), values.as_mut_ptr(), n)
+            },
         };
-        self.finish(F, mark, s)
+        self.finish(name, mark, s)
     }
 
-    /// `fmi2GetStatus`.
+    /// `fmi2GetStatus` (FMI 2.0 only).
     pub fn get_status(&mut self, kind: fmi2StatusKind) -> Result<fmi2Status, CallError> {
         const F: &str = "fmi2GetStatus";
+        let f = self.f2(F)?.fmi2GetStatus;
         let mut value: RawStatus = 0;
         let mark = self.env().mark();
         // SAFETY: live component; `value` is a valid out-parameter.
-        let s = unsafe { (self.f().fmi2GetStatus)(self.component, kind as c_int, &mut value) };
+        let s = unsafe { f(self.component, kind as c_int, &mut value) };
         self.finish(F, mark, s)?;
         fmi2Status::from_raw(value)
             .ok_or_else(|| self.bad_result(F, mark, format!("gave {value}, which is not an fmi2Status")))
     }
 
-    /// `fmi2GetRealStatus` (e.g. `fmi2LastSuccessfulTime`).
+    /// `fmi2GetRealStatus` (e.g. `fmi2LastSuccessfulTime`; FMI 2.0 only).
     pub fn get_real_status(&mut self, kind: fmi2StatusKind) -> Result<f64, CallError> {
+        const F: &str = "fmi2GetRealStatus";
+        let f = self.f2(F)?.fmi2GetRealStatus;
         let mut value = 0.0;
         let mark = self.env().mark();
         // SAFETY: live component; `value` is a valid out-parameter.
-        let s = unsafe { (self.f().fmi2GetRealStatus)(self.component, kind as c_int, &mut value) };
-        self.finish("fmi2GetRealStatus", mark, s).map(|_| value)
+        let s = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(F, mark, s).map(|_| value)
     }
 
-    /// `fmi2GetIntegerStatus`.
+    /// `fmi2GetIntegerStatus` (FMI 2.0 only).
     pub fn get_integer_status(&mut self, kind: fmi2StatusKind) -> Result<i32, CallError> {
+        const F: &str = "fmi2GetIntegerStatus";
+        let f = self.f2(F)?.fmi2GetIntegerStatus;
         let mut value = 0;
         let mark = self.env().mark();
         // SAFETY: live component; `value` is a valid out-parameter.
-        let s = unsafe { (self.f().fmi2GetIntegerStatus)(self.component, kind as c_int, &mut value) };
-        self.finish("fmi2GetIntegerStatus", mark, s).map(|_| value)
+        let s = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(F, mark, s).map(|_| value)
     }
 
-    /// `fmi2GetBooleanStatus` (e.g. `fmi2Terminated`).
+    /// `fmi2GetBooleanStatus` (e.g. `fmi2Terminated`; FMI 2.0 only).
     pub fn get_boolean_status(&mut self, kind: fmi2StatusKind) -> Result<bool, CallError> {
+        const F: &str = "fmi2GetBooleanStatus";
+        let f = self.f2(F)?.fmi2GetBooleanStatus;
         let mut value = FMI2_FALSE;
         let mark = self.env().mark();
         // SAFETY: live component; `value` is a valid out-parameter.
-        let s = unsafe { (self.f().fmi2GetBooleanStatus)(self.component, kind as c_int, &mut value) };
-        self.finish("fmi2GetBooleanStatus", mark, s).map(|_| value != FMI2_FALSE)
+        let s = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(F, mark, s).map(|_| value != FMI2_FALSE)
     }
 
-    /// `fmi2GetStringStatus` (e.g. `fmi2PendingStatus`); NULL gives "".
+    /// `fmi2GetStringStatus` (e.g. `fmi2PendingStatus`; FMI 2.0 only); NULL gives "".
     pub fn get_string_status(&mut self, kind: fmi2StatusKind) -> Result<String, CallError> {
+        const F: &str = "fmi2GetStringStatus";
+        let f = self.f2(F)?.fmi2GetStringStatus;
         let mut value: fmi2String = ptr::null();
         let mark = self.env().mark();
         // SAFETY: live component; `value` is a valid out-parameter.
-        let s = unsafe { (self.f().fmi2GetStringStatus)(self.component, kind as c_int, &mut value) };
-        self.finish("fmi2GetStringStatus", mark, s)?;
+        let s = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(F, mark, s)?;
         if value.is_null() {
             return Ok(String::new());
         }
@@ -583,33 +912,41 @@ impl Instance {
         Ok(unsafe { CStr::from_ptr(value) }.to_string_lossy().into_owned())
     }
 
-    /// `fmi2GetFMUstate` into a new state.
+    /// `fmi2GetFMUstate` (`fmi3GetFMUState`) with `*state` as given.
+    fn raw_get_state(&self, state: &mut fmi2FMUstate) -> RawStatus {
+        match self.api() {
+            // SAFETY: live component; `state` is NULL or a live state of this instance.
+            Api::Fmi2(f) => unsafe { (f.fmi2GetFMUstate)(self.component, state) },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe { (f.fmi3GetFMUState)(self.component, state) },
+        }
+    }
+
+    /// `fmi2GetFMUstate` (`fmi3GetFMUState`) into a new state.
     pub fn get_fmu_state(&mut self) -> Result<FmuState, CallError> {
-        const F: &str = "fmi2GetFMUstate";
+        let name = pick!(self, "fmi2GetFMUstate", "fmi3GetFMUState");
         let mut state: fmi2FMUstate = ptr::null_mut();
         let mark = self.env().mark();
-        // SAFETY: live component; `state` is NULL, asking the FMU for a new one.
-        let s = unsafe { (self.f().fmi2GetFMUstate)(self.component, &mut state) };
-        self.finish(F, mark, s)?;
+        let s = self.raw_get_state(&mut state);
+        self.finish(name, mark, s)?;
         if state.is_null() {
-            return Err(self.bad_result(F, mark, "gave a NULL state".into()));
+            return Err(self.bad_result(name, mark, "gave a NULL state".into()));
         }
         self.states.push(state);
         Ok(FmuState { ptr: state, owner: self.id })
     }
 
-    /// `fmi2GetFMUstate` overwriting an existing state of this instance.
+    /// `fmi2GetFMUstate` (`fmi3GetFMUState`) overwriting an existing state of this instance.
     pub fn update_fmu_state(&mut self, state: &mut FmuState) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2GetFMUstate";
-        self.check_owner(F, state)?;
+        let name = pick!(self, "fmi2GetFMUstate", "fmi3GetFMUState");
+        self.check_owner(name, state)?;
         let mut p = state.ptr;
         let mark = self.env().mark();
-        // SAFETY: live component; `p` is a state this instance's FMU made and
-        // has not freed, which it overwrites.
-        let s = unsafe { (self.f().fmi2GetFMUstate)(self.component, &mut p) };
-        let ok = self.finish(F, mark, s)?;
+        // The FMU made `p` and has not freed it; it overwrites it.
+        let s = self.raw_get_state(&mut p);
+        let ok = self.finish(name, mark, s)?;
         if p.is_null() {
-            return Err(self.bad_result(F, mark, "gave a NULL state".into()));
+            return Err(self.bad_result(name, mark, "gave a NULL state".into()));
         }
         if p != state.ptr {
             if let Some(slot) = self.states.iter_mut().find(|s| **s == state.ptr) {
@@ -620,73 +957,86 @@ impl Instance {
         Ok(ok)
     }
 
-    /// `fmi2SetFMUstate`: restores a state of this instance.
+    /// `fmi2SetFMUstate` (`fmi3SetFMUState`): restores a state of this instance.
     pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2SetFMUstate";
-        self.check_owner(F, state)?;
+        let name = pick!(self, "fmi2SetFMUstate", "fmi3SetFMUState");
+        self.check_owner(name, state)?;
         let mark = self.env().mark();
-        // SAFETY: live component; the state is this instance's and not freed.
-        let s = unsafe { (self.f().fmi2SetFMUstate)(self.component, state.ptr) };
-        self.finish(F, mark, s)
+        let s = match self.api() {
+            // SAFETY: live component; the state is this instance's and not freed.
+            Api::Fmi2(f) => unsafe { (f.fmi2SetFMUstate)(self.component, state.ptr) },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe { (f.fmi3SetFMUState)(self.component, state.ptr) },
+        };
+        self.finish(name, mark, s)
     }
 
-    /// `fmi2FreeFMUstate`.
+    /// `fmi2FreeFMUstate` (`fmi3FreeFMUState`).
     pub fn free_fmu_state(&mut self, state: FmuState) -> Result<Fmi2Ok, CallError> {
-        const F: &str = "fmi2FreeFMUstate";
-        self.check_owner(F, &state)?;
+        let name = pick!(self, "fmi2FreeFMUstate", "fmi3FreeFMUState");
+        self.check_owner(name, &state)?;
         if let Some(i) = self.states.iter().position(|s| *s == state.ptr) {
             self.states.swap_remove(i);
         }
         let mut p = state.ptr;
         let mark = self.env().mark();
-        // SAFETY: live component; the state is this instance's, removed from the
-        // outstanding list so it is freed exactly once.
-        let s = unsafe { (self.f().fmi2FreeFMUstate)(self.component, &mut p) };
-        self.finish(F, mark, s)
+        // The state is this instance's, removed from the outstanding list so it
+        // is freed exactly once.
+        let s = free_state(self.api(), self.component, &mut p);
+        self.finish(name, mark, s)
     }
 
-    /// `fmi2SerializedFMUstateSize` then `fmi2SerializeFMUstate`.
+    /// `fmi2SerializedFMUstateSize` then `fmi2SerializeFMUstate` (or their FMI 3.0 twins).
     pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>, CallError> {
-        const SIZE: &str = "fmi2SerializedFMUstateSize";
-        const F: &str = "fmi2SerializeFMUstate";
-        self.check_owner(SIZE, state)?;
+        let size_name = pick!(self, "fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize");
+        let name = pick!(self, "fmi2SerializeFMUstate", "fmi3SerializeFMUState");
+        self.check_owner(size_name, state)?;
         let mut size = 0usize;
         let mark = self.env().mark();
-        // SAFETY: live component; own, live state; `size` is a valid out-parameter.
-        let s = unsafe { (self.f().fmi2SerializedFMUstateSize)(self.component, state.ptr, &mut size) };
-        self.finish(SIZE, mark, s)?;
+        let s = match self.api() {
+            // SAFETY: live component; own, live state; `size` is a valid out-parameter.
+            Api::Fmi2(f) => unsafe { (f.fmi2SerializedFMUstateSize)(self.component, state.ptr, &mut size) },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe { (f.fmi3SerializedFMUStateSize)(self.component, state.ptr, &mut size) },
+        };
+        self.finish(size_name, mark, s)?;
         let mut bytes = Vec::new();
         if bytes.try_reserve_exact(size).is_err() {
-            return Err(self.bad_result(SIZE, mark, format!("gave {size} bytes, more than can be allocated")));
+            return Err(self.bad_result(size_name, mark, format!("gave {size} bytes, more than can be allocated")));
         }
         bytes.resize(size, 0u8);
         let mark = self.env().mark();
-        // SAFETY: live component; own, live state; `bytes` holds `size` bytes.
-        let s = unsafe {
-            (self.f().fmi2SerializeFMUstate)(self.component, state.ptr, bytes.as_mut_ptr().cast::<fmi2Byte>(), size)
+        let s = match self.api() {
+            // SAFETY: live component; own, live state; `bytes` holds `size` bytes.
+            Api::Fmi2(f) => unsafe {
+                (f.fmi2SerializeFMUstate)(self.component, state.ptr, bytes.as_mut_ptr().cast::<fmi2Byte>(), size)
+            },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe { (f.fmi3SerializeFMUState)(self.component, state.ptr, bytes.as_mut_ptr(), size) },
         };
-        self.finish(F, mark, s)?;
+        self.finish(name, mark, s)?;
         Ok(bytes)
     }
 
-    /// `fmi2DeSerializeFMUstate` into a new state.
+    /// `fmi2DeSerializeFMUstate` (`fmi3DeserializeFMUState`) into a new state.
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState, CallError> {
-        const F: &str = "fmi2DeSerializeFMUstate";
+        let name = pick!(self, "fmi2DeSerializeFMUstate", "fmi3DeserializeFMUState");
         let mut state: fmi2FMUstate = ptr::null_mut();
         let mark = self.env().mark();
-        // SAFETY: live component; `bytes` holds `bytes.len()` bytes; `state` is
-        // NULL, asking for a new state.
-        let s = unsafe {
-            (self.f().fmi2DeSerializeFMUstate)(
-                self.component,
-                bytes.as_ptr().cast::<fmi2Byte>(),
-                bytes.len(),
-                &mut state,
-            )
+        let s = match self.api() {
+            // SAFETY: live component; `bytes` holds `bytes.len()` bytes; `state`
+            // is NULL, asking for a new state.
+            Api::Fmi2(f) => unsafe {
+                (f.fmi2DeSerializeFMUstate)(self.component, bytes.as_ptr().cast::<fmi2Byte>(), bytes.len(), &mut state)
+            },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe {
+                (f.fmi3DeserializeFMUState)(self.component, bytes.as_ptr(), bytes.len(), &mut state)
+            },
         };
-        self.finish(F, mark, s)?;
+        self.finish(name, mark, s)?;
         if state.is_null() {
-            return Err(self.bad_result(F, mark, "gave a NULL state".into()));
+            return Err(self.bad_result(name, mark, "gave a NULL state".into()));
         }
         self.states.push(state);
         Ok(FmuState { ptr: state, owner: self.id })
@@ -710,7 +1060,9 @@ impl Instance {
 
     /// Reads one Real variable by name.
     pub fn get_real_by_name(&mut self, name: &str) -> Result<f64, CallError> {
-        let vr = self.lookup("fmi2GetReal", name, "Real", |k| matches!(k, VarKind::Real { .. }))?;
+        let vr = self.lookup(pick!(self, "fmi2GetReal", "fmi3GetFloat64"), name, "Real", |k| {
+            matches!(k, VarKind::Real { .. })
+        })?;
         let mut v = [0.0];
         self.get_real(&[vr], &mut v)?;
         Ok(v[0])
@@ -718,13 +1070,15 @@ impl Instance {
 
     /// Sets one Real variable by name.
     pub fn set_real_by_name(&mut self, name: &str, value: f64) -> Result<Fmi2Ok, CallError> {
-        let vr = self.lookup("fmi2SetReal", name, "Real", |k| matches!(k, VarKind::Real { .. }))?;
+        let vr = self.lookup(pick!(self, "fmi2SetReal", "fmi3SetFloat64"), name, "Real", |k| {
+            matches!(k, VarKind::Real { .. })
+        })?;
         self.set_real(&[vr], &[value])
     }
 
     /// Reads one Integer or Enumeration variable by name.
     pub fn get_integer_by_name(&mut self, name: &str) -> Result<i32, CallError> {
-        let vr = self.lookup("fmi2GetInteger", name, "Integer", is_integer)?;
+        let vr = self.lookup(pick!(self, "fmi2GetInteger", "fmi3GetInt32"), name, "Integer", is_integer)?;
         let mut v = [0];
         self.get_integer(&[vr], &mut v)?;
         Ok(v[0])
@@ -732,13 +1086,15 @@ impl Instance {
 
     /// Sets one Integer or Enumeration variable by name.
     pub fn set_integer_by_name(&mut self, name: &str, value: i32) -> Result<Fmi2Ok, CallError> {
-        let vr = self.lookup("fmi2SetInteger", name, "Integer", is_integer)?;
+        let vr = self.lookup(pick!(self, "fmi2SetInteger", "fmi3SetInt32"), name, "Integer", is_integer)?;
         self.set_integer(&[vr], &[value])
     }
 
     /// Reads one Boolean variable by name.
     pub fn get_boolean_by_name(&mut self, name: &str) -> Result<bool, CallError> {
-        let vr = self.lookup("fmi2GetBoolean", name, "Boolean", |k| matches!(k, VarKind::Boolean { .. }))?;
+        let vr = self.lookup(pick!(self, "fmi2GetBoolean", "fmi3GetBoolean"), name, "Boolean", |k| {
+            matches!(k, VarKind::Boolean { .. })
+        })?;
         let mut v = [false];
         self.get_boolean(&[vr], &mut v)?;
         Ok(v[0])
@@ -746,20 +1102,26 @@ impl Instance {
 
     /// Sets one Boolean variable by name.
     pub fn set_boolean_by_name(&mut self, name: &str, value: bool) -> Result<Fmi2Ok, CallError> {
-        let vr = self.lookup("fmi2SetBoolean", name, "Boolean", |k| matches!(k, VarKind::Boolean { .. }))?;
+        let vr = self.lookup(pick!(self, "fmi2SetBoolean", "fmi3SetBoolean"), name, "Boolean", |k| {
+            matches!(k, VarKind::Boolean { .. })
+        })?;
         self.set_boolean(&[vr], &[value])
     }
 
     /// Reads one String variable by name.
     pub fn get_string_by_name(&mut self, name: &str) -> Result<String, CallError> {
-        let vr = self.lookup("fmi2GetString", name, "String", |k| matches!(k, VarKind::String { .. }))?;
+        let vr = self.lookup(pick!(self, "fmi2GetString", "fmi3GetString"), name, "String", |k| {
+            matches!(k, VarKind::String { .. })
+        })?;
         let mut v = self.get_string(&[vr])?;
         Ok(v.pop().unwrap_or_default())
     }
 
     /// Sets one String variable by name.
     pub fn set_string_by_name(&mut self, name: &str, value: &str) -> Result<Fmi2Ok, CallError> {
-        let vr = self.lookup("fmi2SetString", name, "String", |k| matches!(k, VarKind::String { .. }))?;
+        let vr = self.lookup(pick!(self, "fmi2SetString", "fmi3SetString"), name, "String", |k| {
+            matches!(k, VarKind::String { .. })
+        })?;
         self.set_string(&[vr], &[value])
     }
 }
@@ -768,15 +1130,29 @@ fn is_integer(k: &VarKind) -> bool {
     matches!(k, VarKind::Integer { .. } | VarKind::Enumeration { .. })
 }
 
+/// `fmi2FreeFMUstate` (`fmi3FreeFMUState`) of `state`, which the caller
+/// frees exactly once.
+fn free_state(api: &Api, component: fmi2Component, state: &mut fmi2FMUstate) -> RawStatus {
+    match api {
+        // SAFETY: per the caller, a live component and its not yet freed state.
+        Api::Fmi2(f) => unsafe { (f.fmi2FreeFMUstate)(component, state) },
+        // SAFETY: as above.
+        Api::Fmi3(f) => unsafe { (f.fmi3FreeFMUState)(component, state) },
+    }
+}
+
 impl Drop for Instance {
     fn drop(&mut self) {
-        let f = *self.f();
-        for mut state in self.states.drain(..) {
-            // SAFETY: live component; each outstanding state is freed once here.
-            unsafe { (f.fmi2FreeFMUstate)(self.component, &mut state) };
+        for mut state in std::mem::take(&mut self.states) {
+            // Live component; each outstanding state is freed once here.
+            free_state(&self.inner.api, self.component, &mut state);
         }
-        // SAFETY: the component is live and freed exactly once, here.
-        unsafe { (f.fmi2FreeInstance)(self.component) };
+        match &self.inner.api {
+            // SAFETY: the component is live and freed exactly once, here.
+            Api::Fmi2(f) => unsafe { (f.fmi2FreeInstance)(self.component) },
+            // SAFETY: as above.
+            Api::Fmi3(f) => unsafe { (f.fmi3FreeInstance)(self.component) },
+        }
         // SAFETY: the instance is freed, so the FMU no longer uses `env`.
         unsafe { Env::free(self.env) };
         self.inner.live_instances.fetch_sub(1, Ordering::AcqRel);

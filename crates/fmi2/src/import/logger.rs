@@ -259,6 +259,22 @@ unsafe extern "C" fn log_sink(
     }));
 }
 
+/// The `fmi3LogMessageCallback` given to `fmi3InstantiateCoSimulation`: FMI
+/// 3.0's logger takes the finished message, so no C shim is needed.
+///
+/// # Safety
+/// `env` is NULL or the `instanceEnvironment` of a live instance (an [`Env`]);
+/// the strings are NULL or NUL-terminated.
+pub(crate) unsafe extern "C" fn log_message3(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    // SAFETY: the same contract as the sink's; the instance name is unused.
+    unsafe { log_sink(env, ptr::null(), status, category, message) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,10 +1,22 @@
-//! Loading FMI 2.0 Co-Simulation FMUs through their C ABI.
+//! Loading FMI 2.0 and FMI 3.0 Co-Simulation FMUs through their C ABI.
 //!
 //! [`Fmu::open`] unpacks an `.fmu` (or takes an unpacked directory), reads its
 //! [`ModelDescription`], loads `binaries/<platform>/<modelIdentifier>.<ext>`
-//! and resolves all 34 functions once into [`Functions`]. [`Fmu::instantiate`]
-//! makes an [`Instance`] with safe, typed wrappers; any number of instances may
-//! share one loaded library (each is used by one thread at a time).
+//! and resolves all 34 functions once into [`Functions`] (FMI 3.0: the
+//! platform folder is `x86_64-linux` etc. and the functions are
+//! [`Functions3`]). [`Fmu::instantiate`] makes an [`Instance`] with safe,
+//! typed wrappers that speak either version, so a master drives both alike;
+//! any number of instances may share one loaded library (each is used by one
+//! thread at a time).
+//!
+//! On an FMI 3.0 instance the 2.0 names map onto the 3.0 calls:
+//! `setup_experiment` records what `enter_initialization_mode` passes to
+//! `fmi3EnterInitializationMode`, `get_real`/`set_real` are `fmi3GetFloat64`/
+//! `fmi3SetFloat64`, `get_integer`/`set_integer` are `fmi3GetInt32`/
+//! `fmi3SetInt32` (`fmi3GetInt64`/`fmi3SetInt64` for Enumeration variables),
+//! and `do_step` is `fmi3DoStep` (see [`Instance::do_step`]). Calls FMI 3.0
+//! does not have (`cancel_step`, the status queries, input derivatives) are
+//! refused with an error naming the call.
 //!
 //! ```no_run
 //! use fmi2::import::Fmu;
@@ -28,6 +40,7 @@ mod archive;
 mod description;
 mod error;
 pub mod functions;
+pub mod functions3;
 mod instance;
 mod limits;
 pub(crate) mod logger;
@@ -46,6 +59,7 @@ pub use description::{
 };
 pub use error::{CallError, Fmi2Ok, ImportError};
 pub use functions::Functions;
+pub use functions3::Functions3;
 pub use instance::{FmuState, Instance};
 pub use limits::Limits;
 pub use logger::{CallbackEnv, LOG_TARGET, LogMessage, MESSAGE_CAPACITY};
@@ -65,6 +79,21 @@ pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_pointer_width
     "unknown"
 };
 
+/// The folder of `binaries/` for this platform, as named by FMI 3.0.
+pub const PLATFORM3: &str = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+    "x86_64-linux"
+} else if cfg!(all(target_os = "linux", target_arch = "aarch64")) {
+    "aarch64-linux"
+} else if cfg!(all(target_os = "windows", target_arch = "x86_64")) {
+    "x86_64-windows"
+} else if cfg!(all(target_os = "macos", target_arch = "x86_64")) {
+    "x86_64-darwin"
+} else if cfg!(all(target_os = "macos", target_arch = "aarch64")) {
+    "aarch64-darwin"
+} else {
+    "unknown"
+};
+
 /// File extension of a shared library on this platform.
 const LIBRARY_EXTENSION: &str = std::env::consts::DLL_EXTENSION;
 
@@ -78,7 +107,7 @@ pub struct Fmu {
 /// Shared by the [`Fmu`] and all its instances. Fields drop in order: the
 /// library is unloaded before the extracted files are removed.
 pub(crate) struct Inner {
-    pub(crate) functions: Functions,
+    pub(crate) api: Api,
     _library: Library,
     pub(crate) description: ModelDescription,
     source: PathBuf,
@@ -86,9 +115,19 @@ pub(crate) struct Inner {
     binary: PathBuf,
     resource_uri: String,
     pub(crate) guid_c: CString,
-    pub(crate) resource_uri_c: CString,
+    /// What instantiation passes as the resources: the URI for FMI 2.0, the
+    /// directory path with a trailing separator for FMI 3.0.
+    pub(crate) resource_location_c: CString,
     pub(crate) live_instances: AtomicUsize,
     _temp: Option<tempfile::TempDir>,
+}
+
+/// The function table of the version the FMU speaks.
+pub(crate) enum Api {
+    /// FMI 2.0.
+    Fmi2(Functions),
+    /// FMI 3.0.
+    Fmi3(Functions3),
 }
 
 impl std::fmt::Debug for Fmu {
@@ -149,11 +188,13 @@ impl Fmu {
             return Err(ImportError::NoCoSimulation { file: md_name, model: description.model_name.clone() });
         };
 
-        let platform_dir = dir.join("binaries").join(PLATFORM);
+        let fmi3 = description.is_fmi3();
+        let platform = if fmi3 { PLATFORM3 } else { PLATFORM };
+        let platform_dir = dir.join("binaries").join(platform);
         let file_name = format!("{}.{LIBRARY_EXTENSION}", cs.model_identifier);
         let binary = platform_dir.join(&file_name);
         // Errors name the binary as seen from the user's path.
-        let shown = source.join("binaries").join(PLATFORM).join(&file_name);
+        let shown = source.join("binaries").join(platform).join(&file_name);
         if !binary.is_file() {
             let mut found: Vec<String> = fs::read_dir(&platform_dir)
                 .map(|rd| rd.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
@@ -167,36 +208,57 @@ impl Fmu {
         }
 
         let library = load_library(&binary, &shown)?;
-        // SAFETY: the library declares itself an FMI 2.0 Co-Simulation FMU, whose
-        // exported functions have the signatures of fmi2FunctionTypes.h.
-        let functions = unsafe { functions::load(&library, &shown)? };
-        // SAFETY: fmi2GetVersion takes no argument and returns a static string.
-        let version = unsafe { (functions.fmi2GetVersion)() };
+        let (api, version, get_version, wanted) = if fmi3 {
+            // SAFETY: the library declares itself an FMI 3.0 FMU, whose exported
+            // functions have the signatures of fmi3FunctionTypes.h.
+            let f = unsafe { functions3::load(&library, &shown)? };
+            // SAFETY: fmi3GetVersion takes no argument and returns a static string.
+            (Api::Fmi3(f), unsafe { (f.fmi3GetVersion)() }, "fmi3GetVersion", "3.0")
+        } else {
+            // SAFETY: the library declares itself an FMI 2.0 Co-Simulation FMU, whose
+            // exported functions have the signatures of fmi2FunctionTypes.h.
+            let f = unsafe { functions::load(&library, &shown)? };
+            // SAFETY: fmi2GetVersion takes no argument and returns a static string.
+            (Api::Fmi2(f), unsafe { (f.fmi2GetVersion)() }, "fmi2GetVersion", "2.0")
+        };
         let version = if version.is_null() {
             None
         } else {
             // SAFETY: a non-NULL result is a NUL-terminated static string.
             Some(unsafe { CStr::from_ptr(version) }.to_string_lossy().into_owned())
         };
-        if version.as_deref() != Some("2.0") {
+        // FMI 3.0 versions are "3.0", "3.0.1", ...: the major.minor must match.
+        let matches = version.as_deref().is_some_and(|v| v == wanted || fmi3 && v.starts_with("3.0."));
+        if !matches {
             return Err(ImportError::BadBinary {
                 path: shown,
                 message: format!(
-                    "fmi2GetVersion returned {}, not \"2.0\"",
+                    "{get_version} returned {}, not \"{wanted}\"",
                     version.map_or("NULL".into(), |v| format!("\"{v}\""))
                 ),
             });
         }
 
         let resource_uri = archive::file_uri(&dir.join("resources"));
+        // FMI 3.0 passes a native path ending in a separator, not a URI.
+        let resource_location = if fmi3 {
+            let mut p =
+                dir.join("resources").into_os_string().into_string().map_err(|_| ImportError::InvalidArgument {
+                    message: format!("the unpacked path of '{}' is not valid Unicode", source.display()),
+                })?;
+            p.push(std::path::MAIN_SEPARATOR);
+            p
+        } else {
+            resource_uri.clone()
+        };
         let invalid = |what: &str| ImportError::InvalidArgument {
             message: format!("the {what} of '{}' contains a NUL byte", source.display()),
         };
         let guid_c = CString::new(description.guid.clone()).map_err(|_| invalid("guid"))?;
-        let resource_uri_c = CString::new(resource_uri.clone()).map_err(|_| invalid("resource location"))?;
+        let resource_location_c = CString::new(resource_location).map_err(|_| invalid("resource location"))?;
         Ok(Self {
             inner: Arc::new(Inner {
-                functions,
+                api,
                 _library: library,
                 description,
                 source,
@@ -204,7 +266,7 @@ impl Fmu {
                 binary,
                 resource_uri,
                 guid_c,
-                resource_uri_c,
+                resource_location_c,
                 live_instances: AtomicUsize::new(0),
                 _temp: unpacked.temp,
             }),
@@ -217,10 +279,10 @@ impl Fmu {
         let resource_uri = archive::file_uri(&dir.join("resources"));
         Self {
             inner: Arc::new(Inner {
-                functions,
+                api: Api::Fmi2(functions),
                 _library: libloading::os::unix::Library::this().into(),
                 guid_c: CString::new(description.guid.clone()).unwrap(),
-                resource_uri_c: CString::new(resource_uri.clone()).unwrap(),
+                resource_location_c: CString::new(resource_uri.clone()).unwrap(),
                 description,
                 source: dir.clone(),
                 binary: dir.clone(),
@@ -237,9 +299,25 @@ impl Fmu {
         &self.inner.description
     }
 
-    /// The resolved FMI functions (for calling them directly, e.g. in tests).
+    /// The resolved FMI 2.0 functions (for calling them directly, e.g. in tests).
+    ///
+    /// # Panics
+    /// If the FMU is FMI 3.0 (see [`Fmu::fmi_version`], [`Fmu::functions3`]).
     pub fn functions(&self) -> &Functions {
-        &self.inner.functions
+        self.inner.functions2().expect("Fmu::functions called on an FMI 3.0 FMU; use Fmu::functions3")
+    }
+
+    /// The resolved FMI 3.0 functions, if the FMU is FMI 3.0.
+    pub fn functions3(&self) -> Option<&Functions3> {
+        match &self.inner.api {
+            Api::Fmi3(f) => Some(f),
+            Api::Fmi2(_) => None,
+        }
+    }
+
+    /// The major version of FMI the FMU speaks: 2 or 3.
+    pub fn fmi_version(&self) -> u8 {
+        self.inner.fmi_version()
     }
 
     /// The path given to [`Fmu::open`].
@@ -263,10 +341,14 @@ impl Fmu {
         &self.inner.resource_uri
     }
 
-    /// What `fmi2GetTypesPlatform` returns ("default" for a standard FMU).
+    /// What `fmi2GetTypesPlatform` returns ("default" for a standard FMU);
+    /// FMI 3.0 has no such function, and gives "default".
     pub fn types_platform(&self) -> String {
+        let Some(f) = self.inner.functions2() else {
+            return "default".into();
+        };
         // SAFETY: takes no argument and returns a static string or NULL.
-        let p = unsafe { (self.inner.functions.fmi2GetTypesPlatform)() };
+        let p = unsafe { (f.fmi2GetTypesPlatform)() };
         if p.is_null() {
             String::new()
         } else {
@@ -281,9 +363,27 @@ impl Fmu {
     }
 
     /// Creates a Co-Simulation instance (`fmi2Instantiate` with the GUID and
-    /// resource location of this FMU, `visible = false`).
+    /// resource location of this FMU, `visible = false`; for FMI 3.0
+    /// `fmi3InstantiateCoSimulation` with the instantiationToken, no event
+    /// mode, no early return and no intermediate update).
     pub fn instantiate(&self, instance_name: &str, logging_on: bool) -> Result<Instance, ImportError> {
         Instance::new(Arc::clone(&self.inner), instance_name, logging_on)
+    }
+}
+
+impl Inner {
+    pub(crate) fn functions2(&self) -> Option<&Functions> {
+        match &self.api {
+            Api::Fmi2(f) => Some(f),
+            Api::Fmi3(_) => None,
+        }
+    }
+
+    pub(crate) fn fmi_version(&self) -> u8 {
+        match self.api {
+            Api::Fmi2(_) => 2,
+            Api::Fmi3(_) => 3,
+        }
     }
 }
 
@@ -319,3 +419,5 @@ const _: () = {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests3;

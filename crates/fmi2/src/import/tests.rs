@@ -218,8 +218,11 @@ fn invalid_attributes() {
 
 #[test]
 fn semantic_errors() {
+    let e = ModelDescription::parse(&GOOD.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="1.0""#)).unwrap_err();
+    assert!(matches!(&e, ImportError::NotFmi2 { version, .. } if version == "1.0"), "{e:?}");
+    // A 3.0 root needs an instantiationToken, not a guid.
     let e = ModelDescription::parse(&GOOD.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="3.0""#)).unwrap_err();
-    assert!(matches!(&e, ImportError::NotFmi2 { version, .. } if version == "3.0"), "{e:?}");
+    assert!(e.to_string().contains("lacks the required attribute 'instantiationToken'"), "{e}");
     let e = ModelDescription::parse(&GOOD.replace(r#"<Real unit="rad"/>"#, "")).unwrap_err();
     assert!(e.to_string().contains("\"heading\" has no type element"), "{e}");
     let e = ModelDescription::parse(&GOOD.replace(r#"name="law""#, r#"name="K""#)).unwrap_err();

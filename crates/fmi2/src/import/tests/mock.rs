@@ -532,7 +532,7 @@ fn wrong_guid_fails_instantiation_with_the_message() {
     let fmu = mock_fmu(&XML.replace("{mock-guid}", "{other}"));
     let e = fmu.instantiate("m3", true).unwrap_err();
     assert!(matches!(&e, ImportError::Instantiate { instance, .. } if instance == "m3"), "{e:?}");
-    assert_eq!(e.to_string(), "fmi2Instantiate of FMU 'Mock' as 'm3' returned NULL: wrong fmuGUID \"{other}\"");
+    assert_eq!(e.to_string(), "instantiating FMU 'Mock' as 'm3' returned NULL: wrong fmuGUID \"{other}\"");
     assert_eq!(fmu.live_instances(), 0);
     assert!(matches!(fmu.instantiate("a\0b", false), Err(ImportError::InvalidArgument { .. })));
 }
