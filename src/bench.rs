@@ -46,6 +46,9 @@ pub struct BenchReport {
     pub fmi_closed_loop_s: f64,
     /// fmi_closed_loop_s / inprocess_closed_loop_s.
     pub fmi_over_inprocess: f64,
+    /// The same closed loop through the FMI 3.0 archives (`--fmi 3`), median
+    /// s per run; `None` when they are not built.
+    pub fmi3_closed_loop_s: Option<f64>,
     /// fmi2DoStep of NomotoShip (0.01 s step), seconds per call.
     pub do_step_ship_s: f64,
     /// fmi2DoStep of CourseController, seconds per call.
@@ -190,6 +193,17 @@ pub fn tune_paper(scenario: &Scenario, cache: &FmuCache, threads: Option<usize>)
     tune(scenario, cache, &settings, &opts, |_| {})
 }
 
+/// Median seconds per run of the paper scenario through the FMI 3.0
+/// archives, or `None` if `fmu_dir/fmi3/` does not hold them.
+pub fn fmi3_closed_loop(cache: &mut FmuCache, budget: Duration) -> Result<Option<f64>> {
+    let scenario = Scenario::paper().with_fmi_version(3)?;
+    if !cache.has_all(&scenario) {
+        return Ok(None);
+    }
+    let mut sys = System::new(&scenario, cache, &[])?;
+    median_time(20, budget, || sys.run(&[], |_, _| {}).map(|_| ())).map(Some)
+}
+
 /// Runs every measurement; `tune_threads` as for `helmsman tune --threads`.
 pub fn run(cache: &FmuCache, tune_threads: Option<usize>) -> Result<BenchReport> {
     let mut cache = cache.clone();
@@ -198,6 +212,7 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>) -> Result<BenchReport>
     let scenario = Scenario::paper();
     let mut sys = System::new(&scenario, &mut cache, &[])?;
     let fmi = median_time(20, budget, || sys.run(&[], |_, _| {}).map(|_| ()))?;
+    let fmi3 = fmi3_closed_loop(&mut cache, budget)?;
 
     let ship = do_step_cost(&mut cache, "NomotoShip")?;
     let controller = do_step_cost(&mut cache, "CourseController")?;
@@ -217,6 +232,7 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>) -> Result<BenchReport>
         inprocess_closed_loop_s: inprocess,
         fmi_closed_loop_s: fmi,
         fmi_over_inprocess: fmi / inprocess,
+        fmi3_closed_loop_s: fmi3,
         do_step_ship_s: ship,
         do_step_controller_s: controller,
         do_step_reference_s: reference,
@@ -230,6 +246,18 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>) -> Result<BenchReport>
 }
 
 impl BenchReport {
+    /// The table row of the FMI 3.0 closed loop (beside the 2.0 one).
+    fn fmi3_row(&self) -> String {
+        match self.fmi3_closed_loop_s {
+            Some(s) => format!(
+                "| paper scenario through the FMI 3.0 FMUs (Rust master) | {:.3} ms ({:.2}× the FMI 2.0 run) |\n",
+                s * 1e3,
+                s / self.fmi_closed_loop_s
+            ),
+            None => "| paper scenario through the FMI 3.0 FMUs | not built (target/fmu/fmi3/) |\n".into(),
+        }
+    }
+
     /// A human-readable table.
     pub fn table(&self) -> String {
         let us = |s: f64| format!("{:.3} µs", s * 1e6);
@@ -250,6 +278,9 @@ impl BenchReport {
         let mut out = String::from("| measurement | median |\n|---|---|\n");
         for (k, v) in rows {
             out.push_str(&format!("| {k} | {v} |\n"));
+            if k.starts_with("  ratio") {
+                out.push_str(&self.fmi3_row());
+            }
         }
         out
     }

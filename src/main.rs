@@ -1,4 +1,4 @@
-//! `helmsman`: runs ship course-keeping co-simulations of FMI 2.0 FMUs, tunes
+//! `helmsman`: runs ship course-keeping co-simulations of FMI 2.0 and 3.0 FMUs, tunes
 //! them with PSO and reproduces the figures of Luo & Cong (2016).
 
 use std::io::IsTerminal;
@@ -19,7 +19,11 @@ use models::units::RAD_TO_DEG;
 mod cli;
 
 #[derive(Parser)]
-#[command(name = "helmsman", version, about = "Ship course-keeping co-simulation of FMI 2.0 FMUs, with PSO tuning")]
+#[command(
+    name = "helmsman",
+    version,
+    about = "Ship course-keeping co-simulation of FMI 2.0 and 3.0 FMUs, with PSO tuning"
+)]
 struct Cli {
     /// Folder of the FMUs that scenarios name by model identifier (default: $HELMSMAN_FMU_DIR, else where the build put them).
     #[arg(long, global = true)]
@@ -116,6 +120,16 @@ struct ScenarioArgs {
     /// Coupling at communication points.
     #[arg(long, value_enum)]
     coupling: Option<CouplingArg>,
+    #[command(flatten)]
+    fmi: FmiArg,
+}
+
+#[derive(Args)]
+struct FmiArg {
+    /// FMI version of the FMUs the scenario names by model identifier: 2 (target/fmu/<Model>.fmu, the
+    /// built-in scenario's) or 3 (target/fmu/fmi3/<Model>.fmu); paths in a scenario file are kept.
+    #[arg(long = "fmi", value_name = "2|3", value_parser = clap::value_parser!(u8).range(2..=3))]
+    version: Option<u8>,
 }
 
 #[derive(Args)]
@@ -177,6 +191,8 @@ struct CompareArgs {
     /// Folder for the figures (SVG) and summary.md.
     #[arg(long, default_value = "figs")]
     plot: PathBuf,
+    #[command(flatten)]
+    fmi: FmiArg,
 }
 
 /// `--fitness` takes the library's names, so the help lists them and the JSON spells them the same.
@@ -206,19 +222,23 @@ fn main() -> ExitCode {
     }
 }
 
-/// The scenario with --law, --set and --coupling applied; a --set naming a
+/// The scenario with --fmi, --law, --set and --coupling applied; a --set naming a
 /// variable no FMU of the scenario has is blamed on that --set.
 fn load_scenario(
     path: Option<&Path>,
     law: Option<LawArg>,
     set: &[String],
     coupling: Option<CouplingArg>,
+    fmi: &FmiArg,
     fmu_dir: &Path,
 ) -> Result<Scenario> {
     let mut s = match path {
         Some(p) => Scenario::from_file(p)?,
         None => Scenario::paper(),
     };
+    if let Some(v) = fmi.version {
+        s = s.with_fmi_version(v)?;
+    }
     if let Some(law) = law {
         let ctl = s
             .instance_of("CourseController")
@@ -287,7 +307,7 @@ impl Trace {
 
 fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
     let s = &a.scenario;
-    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
+    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, &s.fmi, fmu_dir)?;
     let mut cache = FmuCache::new(fmu_dir);
     let mut sys = System::new(&scenario, &mut cache, &a.record)?;
     let columns = sys.columns().to_vec();
@@ -356,7 +376,7 @@ fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
 
 fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
     let s = &a.scenario;
-    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
+    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, &s.fmi, fmu_dir)?;
     let params = if a.params.is_empty() {
         let ctl = scenario
             .instance_of("CourseController")
@@ -452,7 +472,7 @@ fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
 const SPEC: [(f64, f64); 3] = [(0.003189, 18.07), (0.003215, 18.58), (0.003652, 25.93)];
 
 fn compare(a: CompareArgs, fmu_dir: &Path) -> Result<()> {
-    let base = load_scenario(a.scenario.as_deref(), None, &a.set, None, fmu_dir)?;
+    let base = load_scenario(a.scenario.as_deref(), None, &a.set, None, &a.fmi, fmu_dir)?;
     let ctl = base
         .instance_of("CourseController")
         .ok_or_else(|| anyhow!("compare needs a CourseController FMU"))?

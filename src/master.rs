@@ -1,4 +1,5 @@
-//! The co-simulation master: FMU instances loaded through the FMI 2.0 C ABI,
+//! The co-simulation master: FMU instances loaded through the FMI 2.0 or 3.0 C ABI
+//! (one system may mix them),
 //! connected as a scenario says, stepped with a fixed communication step in
 //! Gauss-Seidel or Jacobi coupling, with the metrics of SPEC §4.
 //!
@@ -37,9 +38,26 @@ impl FmuCache {
         FmuCache { fmu_dir: fmu_dir.into(), loaded: HashMap::new() }
     }
 
-    /// The FMU of a scenario entry: a model identifier of `fmu_dir` or a path.
+    /// Whether every FMU of `scenario` that is named by model identifier
+    /// exists (paths are not checked).
+    pub fn has_all(&self, scenario: &Scenario) -> bool {
+        scenario.fmus.iter().all(|f| {
+            let id = fmi3_identifier(&f.fmu);
+            match id {
+                Some(id) => self.fmu_dir.join("fmi3").join(format!("{id}.fmu")).is_file(),
+                None if f.fmu.ends_with(".fmu") || f.fmu.contains('/') => true,
+                None => self.fmu_dir.join(format!("{}.fmu", f.fmu)).is_file(),
+            }
+        })
+    }
+
+    /// The FMU of a scenario entry: a model identifier of `fmu_dir`
+    /// (`NomotoShip`), the FMI 3.0 archive of one (`fmi3/NomotoShip`, i.e.
+    /// `fmu_dir/fmi3/NomotoShip.fmu`) or a path.
     pub fn get(&mut self, spec: &str, base_dir: Option<&Path>) -> Result<Fmu> {
-        let path = if spec.ends_with(".fmu") || spec.contains('/') {
+        let path = if let Some(id) = fmi3_identifier(spec) {
+            self.fmu_dir.join("fmi3").join(format!("{id}.fmu"))
+        } else if spec.ends_with(".fmu") || spec.contains('/') {
             let p = PathBuf::from(spec);
             match base_dir {
                 Some(b) if p.is_relative() => b.join(p),
@@ -61,6 +79,11 @@ impl FmuCache {
         self.loaded.insert(path, fmu.clone());
         Ok(fmu)
     }
+}
+
+/// The model identifier of an `fmi3/<ModelIdentifier>` scenario entry.
+pub fn fmi3_identifier(spec: &str) -> Option<&str> {
+    spec.strip_prefix("fmi3/").filter(|id| !id.is_empty() && !id.ends_with(".fmu") && !id.contains(['/', '\\']))
 }
 
 /// The error for a reference naming a variable its instance does not have.

@@ -10,7 +10,8 @@
 //!
 //! [[fmu]]
 //! name = "ship"
-//! fmu = "NomotoShip"             # a built FMU by model identifier, or a path to a .fmu
+//! fmu = "NomotoShip"             # a built FMU by model identifier, "fmi3/NomotoShip" for
+//!                                # its FMI 3.0 archive, or a path to a .fmu (either version)
 //!
 //! [[connection]]
 //! from = "controller.rudder_command"
@@ -89,8 +90,9 @@ impl Simulation {
 pub struct FmuEntry {
     /// Instance name used in `instance.variable` references.
     pub name: String,
-    /// A model identifier of the project's FMUs (`NomotoShip`) or a path to a
-    /// `.fmu` (relative to the scenario file).
+    /// A model identifier of the project's FMUs (`NomotoShip`), the FMI 3.0
+    /// archive of one (`fmi3/NomotoShip`), or a path to a `.fmu` of FMI 2.0 or
+    /// 3.0 (relative to the scenario file).
     pub fmu: String,
 }
 
@@ -314,8 +316,28 @@ impl Scenario {
     pub fn instance_of(&self, model_identifier: &str) -> Option<&str> {
         self.fmus
             .iter()
-            .find(|f| f.fmu == model_identifier || f.fmu.ends_with(&format!("{model_identifier}.fmu")))
+            .find(|f| {
+                f.fmu == model_identifier
+                    || f.fmu.strip_prefix("fmi3/") == Some(model_identifier)
+                    || f.fmu.ends_with(&format!("{model_identifier}.fmu"))
+            })
             .map(|f| f.name.as_str())
+    }
+
+    /// The scenario with every FMU named by model identifier taken in FMI
+    /// `version` (2: `NomotoShip`, 3: `fmi3/NomotoShip`); paths stay as they are.
+    pub fn with_fmi_version(mut self, version: u8) -> Result<Scenario> {
+        if version != 2 && version != 3 {
+            bail!("FMI version {version} is not supported (2 or 3)");
+        }
+        for f in &mut self.fmus {
+            let id = f.fmu.strip_prefix("fmi3/").unwrap_or(&f.fmu);
+            if id.is_empty() || id.ends_with(".fmu") || id.contains(['/', '\\']) {
+                continue;
+            }
+            f.fmu = if version == 3 { format!("fmi3/{id}") } else { id.to_owned() };
+        }
+        Ok(self)
     }
 }
 
@@ -351,6 +373,18 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("whole number of steps"), "{e}");
+    }
+
+    #[test]
+    fn fmi_version_renames_model_identifiers_only() {
+        let mut s = Scenario::paper();
+        s.fmus.push(FmuEntry { name: "other".into(), fmu: "dir/Other.fmu".into() });
+        let s3 = s.clone().with_fmi_version(3).unwrap();
+        let specs: Vec<&str> = s3.fmus.iter().map(|f| f.fmu.as_str()).collect();
+        assert_eq!(specs, ["fmi3/NomotoShip", "fmi3/CourseController", "fmi3/HeadingReference", "dir/Other.fmu"]);
+        assert_eq!(s3.instance_of("CourseController"), Some("controller"));
+        assert_eq!(s3.clone().with_fmi_version(2).unwrap(), s);
+        assert!(s.with_fmi_version(1).unwrap_err().to_string().contains("2 or 3"));
     }
 
     #[test]
