@@ -294,6 +294,26 @@ impl Fmu {
         }
     }
 
+    /// An FMI 3.0 FMU whose functions are given directly (a mock written in Rust).
+    #[cfg(all(test, unix))]
+    pub(crate) fn from_functions3(description: ModelDescription, functions: Functions3, dir: PathBuf) -> Self {
+        Self {
+            inner: Arc::new(Inner {
+                api: Api::Fmi3(functions),
+                _library: libloading::os::unix::Library::this().into(),
+                guid_c: CString::new(description.guid.clone()).unwrap(),
+                resource_location_c: CString::new(format!("{}/resources/", dir.display())).unwrap(),
+                resource_uri: archive::file_uri(&dir.join("resources")),
+                description,
+                source: dir.clone(),
+                binary: dir.clone(),
+                dir,
+                live_instances: AtomicUsize::new(0),
+                _temp: None,
+            }),
+        }
+    }
+
     /// The parsed `modelDescription.xml`.
     pub fn model_description(&self) -> &ModelDescription {
         &self.inner.description

@@ -182,3 +182,423 @@ fn model_exchange_only_is_refused_and_binaries_are_looked_up_by_the_3_0_platform
     let e = Fmu::open(dir.path()).unwrap_err();
     assert!(matches!(e, ImportError::Load { .. }), "{e:?}");
 }
+
+/// A mock FMI 3.0 Co-Simulation library in Rust, for what the project's FMUs
+/// never do: return early or ask to terminate from `fmi3DoStep`, keep
+/// Enumeration variables behind the Int64 functions.
+#[cfg(unix)]
+mod mock3 {
+    use std::collections::HashMap;
+    use std::ffi::{CStr, c_char, c_void};
+    use std::path::PathBuf;
+
+    use super::super::functions3::*;
+    use super::super::*;
+    use super::GOOD3;
+
+    struct Mock {
+        env: *mut c_void,
+        log: Option<Fmi3LogMessage>,
+        reals: HashMap<u32, f64>,
+        ints: HashMap<u32, i64>,
+        bools: HashMap<u32, bool>,
+        start: f64,
+        time: f64,
+    }
+
+    const ENUM_VR: u32 = 33;
+    const INT_VR: u32 = 30;
+
+    /// # Safety
+    /// `i` is an instance made by `instantiate`.
+    unsafe fn m<'a>(i: Fmi3Instance) -> &'a mut Mock {
+        // SAFETY: per the contract, a live Box<Mock> used by one thread.
+        unsafe { &mut *i.cast::<Mock>() }
+    }
+
+    fn log(mock: &Mock, status: Fmi3Status, text: &str) {
+        let c = std::ffi::CString::new(text).unwrap();
+        if let Some(f) = mock.log {
+            // SAFETY: the importer's callback with its own environment.
+            unsafe { f(mock.env, status, c"logStatusError".as_ptr(), c.as_ptr()) }
+        }
+    }
+
+    unsafe extern "C" fn version() -> *const c_char {
+        c"3.0".as_ptr()
+    }
+    unsafe extern "C" fn debug(_: Fmi3Instance, _: Fmi3Bool, _: usize, _: *const Fmi3String) -> Fmi3Status {
+        0
+    }
+    #[allow(clippy::too_many_arguments)]
+    unsafe extern "C" fn instantiate(
+        _name: Fmi3String,
+        token: Fmi3String,
+        resources: Fmi3String,
+        _visible: Fmi3Bool,
+        _logging: Fmi3Bool,
+        event_mode: Fmi3Bool,
+        early_return: Fmi3Bool,
+        _required: *const u32,
+        n_required: usize,
+        env: *mut c_void,
+        logger: Option<Fmi3LogMessage>,
+        _update: Option<Fmi3IntermediateUpdate>,
+    ) -> Fmi3Instance {
+        let mock = Mock {
+            env,
+            log: logger,
+            reals: HashMap::new(),
+            ints: HashMap::from([(INT_VR, 1), (ENUM_VR, 2)]),
+            bools: HashMap::new(),
+            start: f64::NAN,
+            time: 0.0,
+        };
+        // SAFETY: the importer passes NUL-terminated strings.
+        let (token, resources) = unsafe { (CStr::from_ptr(token), CStr::from_ptr(resources)) };
+        if token != c"{tok-3}" || event_mode || early_return || n_required != 0 {
+            log(&mock, 3, &format!("refused: token {token:?}, event mode {event_mode}, early return {early_return}"));
+            return std::ptr::null_mut();
+        }
+        if !resources.to_bytes().ends_with(b"/") {
+            log(&mock, 3, "resourcePath lacks its trailing separator");
+            return std::ptr::null_mut();
+        }
+        Box::into_raw(Box::new(mock)).cast()
+    }
+    unsafe extern "C" fn free(i: Fmi3Instance) {
+        // SAFETY: made by `instantiate`, freed once.
+        drop(unsafe { Box::from_raw(i.cast::<Mock>()) });
+    }
+    unsafe extern "C" fn enter(i: Fmi3Instance, _: Fmi3Bool, _: f64, start: f64, _: Fmi3Bool, _: f64) -> Fmi3Status {
+        // SAFETY: a live instance.
+        let mock = unsafe { m(i) };
+        mock.start = start;
+        mock.time = start;
+        0
+    }
+    unsafe extern "C" fn simple(_: Fmi3Instance) -> Fmi3Status {
+        0
+    }
+    unsafe extern "C" fn get_f64(i: Fmi3Instance, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> Fmi3Status {
+        // SAFETY: the importer passes `n` value references and `nv` values.
+        let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, nv)) };
+        for (r, x) in vr.iter().zip(v) {
+            *x = if *r == 0 { mock.time } else { mock.reals.get(r).copied().unwrap_or(0.0) };
+        }
+        0
+    }
+    unsafe extern "C" fn set_f64(i: Fmi3Instance, vr: *const u32, n: usize, v: *const f64, nv: usize) -> Fmi3Status {
+        // SAFETY: as above.
+        let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, nv)) };
+        for (r, x) in vr.iter().zip(v) {
+            mock.reals.insert(*r, *x);
+        }
+        0
+    }
+    /// Int32 and Int64 on the right kind only, as the standard requires.
+    fn ints(mock: &mut Mock, vr: &[u32], wide: bool) -> Result<(), Fmi3Status> {
+        for r in vr {
+            if (*r == ENUM_VR) != wide {
+                log(mock, 3, &format!("value reference {r} is not of this type"));
+                return Err(3);
+            }
+        }
+        Ok(())
+    }
+    unsafe extern "C" fn get_i32(i: Fmi3Instance, vr: *const u32, n: usize, v: *mut i32, nv: usize) -> Fmi3Status {
+        // SAFETY: as above.
+        let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, nv)) };
+        if let Err(s) = ints(mock, vr, false) {
+            return s;
+        }
+        for (r, x) in vr.iter().zip(v) {
+            *x = mock.ints[r] as i32;
+        }
+        0
+    }
+    unsafe extern "C" fn set_i32(i: Fmi3Instance, vr: *const u32, n: usize, v: *const i32, nv: usize) -> Fmi3Status {
+        // SAFETY: as above.
+        let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, nv)) };
+        if let Err(s) = ints(mock, vr, false) {
+            return s;
+        }
+        for (r, x) in vr.iter().zip(v) {
+            mock.ints.insert(*r, i64::from(*x));
+        }
+        0
+    }
+    unsafe extern "C" fn get_i64(i: Fmi3Instance, vr: *const u32, n: usize, v: *mut i64, nv: usize) -> Fmi3Status {
+        // SAFETY: as above.
+        let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, nv)) };
+        if let Err(s) = ints(mock, vr, true) {
+            return s;
+        }
+        for (r, x) in vr.iter().zip(v) {
+            *x = mock.ints[r];
+        }
+        0
+    }
+    unsafe extern "C" fn set_i64(i: Fmi3Instance, vr: *const u32, n: usize, v: *const i64, nv: usize) -> Fmi3Status {
+        // SAFETY: as above.
+        let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, nv)) };
+        if let Err(s) = ints(mock, vr, true) {
+            return s;
+        }
+        for (r, x) in vr.iter().zip(v) {
+            mock.ints.insert(*r, *x);
+        }
+        0
+    }
+    unsafe extern "C" fn get_bool(i: Fmi3Instance, vr: *const u32, n: usize, v: *mut u8, nv: usize) -> Fmi3Status {
+        // SAFETY: as above.
+        let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, nv)) };
+        for (r, x) in vr.iter().zip(v) {
+            // Any non-zero byte is true; the importer must not assume 1.
+            *x = if mock.bools.get(r).copied().unwrap_or(false) { 0x7f } else { 0 };
+        }
+        0
+    }
+    unsafe extern "C" fn set_bool(i: Fmi3Instance, vr: *const u32, n: usize, v: *const bool, nv: usize) -> Fmi3Status {
+        // SAFETY: as above.
+        let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, nv)) };
+        for (r, x) in vr.iter().zip(v) {
+            mock.bools.insert(*r, *x);
+        }
+        0
+    }
+    unsafe extern "C" fn get_str(
+        _: Fmi3Instance,
+        _: *const u32,
+        n: usize,
+        v: *mut Fmi3String,
+        nv: usize,
+    ) -> Fmi3Status {
+        // SAFETY: as above.
+        let v = unsafe { std::slice::from_raw_parts_mut(v, nv.min(n)) };
+        v.fill(c"mock".as_ptr());
+        0
+    }
+    unsafe extern "C" fn set_str(
+        _: Fmi3Instance,
+        _: *const u32,
+        _: usize,
+        _: *const Fmi3String,
+        _: usize,
+    ) -> Fmi3Status {
+        0
+    }
+    unsafe extern "C" fn get_state(_: Fmi3Instance, s: *mut Fmi3FmuState) -> Fmi3Status {
+        // SAFETY: a valid out-parameter; `*s` is NULL (new) or one of ours.
+        unsafe {
+            if (*s).is_null() {
+                *s = Box::into_raw(Box::new(0u64)).cast();
+            }
+        }
+        0
+    }
+    unsafe extern "C" fn free_state(_: Fmi3Instance, s: *mut Fmi3FmuState) -> Fmi3Status {
+        // SAFETY: a state made by `get_state`, freed once.
+        unsafe {
+            drop(Box::from_raw((*s).cast::<u64>()));
+            *s = std::ptr::null_mut();
+        }
+        0
+    }
+    unsafe extern "C" fn set_state(_: Fmi3Instance, _: Fmi3FmuState) -> Fmi3Status {
+        0
+    }
+    unsafe extern "C" fn state_size(_: Fmi3Instance, _: Fmi3FmuState, size: *mut usize) -> Fmi3Status {
+        // SAFETY: a valid out-parameter.
+        unsafe { *size = 8 };
+        0
+    }
+    unsafe extern "C" fn serialize(_: Fmi3Instance, _: Fmi3FmuState, b: *mut u8, n: usize) -> Fmi3Status {
+        // SAFETY: `n` bytes.
+        unsafe { std::slice::from_raw_parts_mut(b, n) }.fill(7);
+        0
+    }
+    unsafe extern "C" fn deserialize(i: Fmi3Instance, _: *const u8, n: usize, s: *mut Fmi3FmuState) -> Fmi3Status {
+        if n != 8 {
+            // SAFETY: a live instance.
+            log(unsafe { m(i) }, 3, &format!("a serialized state has 8 bytes, not {n}"));
+            return 3;
+        }
+        // SAFETY: a valid out-parameter.
+        unsafe { get_state(i, s) }
+    }
+    #[allow(clippy::too_many_arguments)]
+    unsafe extern "C" fn dd(
+        _: Fmi3Instance,
+        _: *const u32,
+        _: usize,
+        _: *const u32,
+        _: usize,
+        _: *const f64,
+        _: usize,
+        _: *mut f64,
+        _: usize,
+    ) -> Fmi3Status {
+        3
+    }
+    unsafe extern "C" fn od(
+        _: Fmi3Instance,
+        _: *const u32,
+        _: usize,
+        _: *const i32,
+        _: *mut f64,
+        _: usize,
+    ) -> Fmi3Status {
+        3
+    }
+    /// From t = 1 it asks to terminate; from t = 2 it returns early half-way;
+    /// otherwise it takes the step and (wrongly, without event mode) flags an event.
+    #[allow(clippy::too_many_arguments)]
+    unsafe extern "C" fn do_step(
+        i: Fmi3Instance,
+        t: f64,
+        h: f64,
+        _: Fmi3Bool,
+        event: *mut u8,
+        terminate: *mut u8,
+        early: *mut u8,
+        last: *mut f64,
+    ) -> Fmi3Status {
+        // SAFETY: a live instance and four valid out-parameters.
+        unsafe {
+            let mock = m(i);
+            let (term, end) = if t == 1.0 {
+                (1, t)
+            } else if t == 2.0 {
+                (0, t + h / 2.0)
+            } else {
+                (0, t + h)
+            };
+            *event = 1;
+            *terminate = term;
+            *early = u8::from(end < t + h && term == 0);
+            *last = end;
+            mock.time = end;
+        }
+        0
+    }
+
+    fn functions() -> Functions3 {
+        Functions3 {
+            fmi3GetVersion: version,
+            fmi3SetDebugLogging: debug,
+            fmi3InstantiateCoSimulation: instantiate,
+            fmi3FreeInstance: free,
+            fmi3EnterInitializationMode: enter,
+            fmi3ExitInitializationMode: simple,
+            fmi3Terminate: simple,
+            fmi3Reset: simple,
+            fmi3GetFloat64: get_f64,
+            fmi3SetFloat64: set_f64,
+            fmi3GetInt32: get_i32,
+            fmi3SetInt32: set_i32,
+            fmi3GetInt64: get_i64,
+            fmi3SetInt64: set_i64,
+            fmi3GetBoolean: get_bool,
+            fmi3SetBoolean: set_bool,
+            fmi3GetString: get_str,
+            fmi3SetString: set_str,
+            fmi3GetFMUState: get_state,
+            fmi3SetFMUState: set_state,
+            fmi3FreeFMUState: free_state,
+            fmi3SerializedFMUStateSize: state_size,
+            fmi3SerializeFMUState: serialize,
+            fmi3DeserializeFMUState: deserialize,
+            fmi3GetDirectionalDerivative: dd,
+            fmi3GetOutputDerivatives: od,
+            fmi3DoStep: do_step,
+        }
+    }
+
+    fn mock_fmu(md: &str) -> Fmu {
+        Fmu::from_functions3(ModelDescription::parse(md).unwrap(), functions(), PathBuf::from("/tmp/mock3"))
+    }
+
+    #[test]
+    fn do_step_reports_termination_and_early_return_and_ignores_events() {
+        let fmu = mock_fmu(GOOD3);
+        assert_eq!(fmu.fmi_version(), 3);
+        let mut i = fmu.instantiate("m", false).unwrap();
+        i.setup_experiment(None, 0.5, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        assert_eq!(i.get_real_by_name("time").unwrap(), 0.5, "start time passed on entering initialization");
+        // eventHandlingNeeded without event mode: nothing to do, the step counts.
+        assert_eq!(i.do_step(0.5, 0.5, true).unwrap(), Fmi2Ok::Ok);
+        let e = i.do_step(1.0, 0.5, true).unwrap_err();
+        assert_eq!((e.function, e.status, e.refused), ("fmi3DoStep", crate::types::fmi2Status::fmi2Discard, false));
+        assert!(e.to_string().contains("terminateSimulation") && e.to_string().contains("lastSuccessfulTime 1"), "{e}");
+        let e = i.do_step(2.0, 0.5, true).unwrap_err();
+        assert!(e.to_string().contains("returned early at 2.25 instead of 2.5"), "{e}");
+    }
+
+    #[test]
+    fn enumerations_go_through_int64_and_batches_split() {
+        let fmu = mock_fmu(GOOD3);
+        let mut i = fmu.instantiate("m", false).unwrap();
+        assert_eq!(i.get_integer_by_name("law_item").unwrap(), 2);
+        i.set_integer_by_name("law_item", 1).unwrap();
+        // A batch mixing an Int32 and an Enumeration variable.
+        let mut v = [0, 0];
+        i.get_integer(&[INT_VR, ENUM_VR], &mut v).unwrap();
+        assert_eq!(v, [1, 1]);
+        i.set_integer(&[ENUM_VR, INT_VR], &[3, 4]).unwrap();
+        i.get_integer(&[ENUM_VR, INT_VR], &mut v).unwrap();
+        assert_eq!(v, [3, 4]);
+        // Booleans: any non-zero byte is true.
+        i.set_boolean(&[31], &[true]).unwrap();
+        let mut b = [false];
+        i.get_boolean(&[31], &mut b).unwrap();
+        assert!(b[0]);
+        assert_eq!(i.get_string(&[32]).unwrap(), ["mock"]);
+    }
+
+    #[test]
+    fn logger_states_and_refusals_of_a_3_0_instance() {
+        // The instantiation token is checked by the FMU; its message comes
+        // back through the FMI 3.0 log callback into the error.
+        let fmu = mock_fmu(&GOOD3.replace("{tok-3}", "{other}"));
+        let e = fmu.instantiate("m", false).unwrap_err();
+        assert!(e.to_string().contains("refused: token \"{other}\", event mode false, early return false"), "{e}");
+        assert_eq!(fmu.live_instances(), 0);
+
+        let fmu = mock_fmu(GOOD3);
+        let mut i = fmu.instantiate("m", false).unwrap();
+        let s = i.get_fmu_state().unwrap();
+        let bytes = i.serialize_fmu_state(&s).unwrap();
+        assert_eq!(bytes, [7; 8]);
+        let e = i.deserialize_fmu_state(&bytes[..3]).unwrap_err();
+        assert_eq!(e.function, "fmi3DeserializeFMUState");
+        assert!(e.to_string().contains("8 bytes, not 3"), "{e}");
+        let t = i.deserialize_fmu_state(&bytes).unwrap();
+        i.set_fmu_state(&t).unwrap();
+        i.free_fmu_state(t).unwrap();
+        // Int32 on an Enumeration is the FMU's error, with its message.
+        let e = int32_on_the_enumeration(&mut i);
+        assert!(e.contains("not of this type"), "{e}");
+        assert!(i.cancel_step().unwrap_err().to_string().contains("FMI 2.0 call"));
+        assert!(i.set_real_input_derivatives(&[4], &[1], &[0.0]).unwrap_err().refused);
+        let e = i.get_directional_derivative(&[10], &[4], &[1.0], &mut [0.0]).unwrap_err();
+        assert_eq!(e.function, "fmi3GetDirectionalDerivative");
+        // `s` is left outstanding: dropping the instance frees it.
+        drop(i);
+        assert_eq!(fmu.live_instances(), 0);
+    }
+
+    /// fmi3GetInt32 on the Enumeration's value reference, bypassing the split:
+    /// what the FMU logged.
+    fn int32_on_the_enumeration(i: &mut Instance) -> String {
+        let f = *i.functions3().unwrap();
+        let mut v = 0i32;
+        i.take_messages();
+        // SAFETY: a live instance; one value reference, one value.
+        let s = unsafe { (f.fmi3GetInt32)(i.component(), &ENUM_VR, 1, &mut v, 1) };
+        assert_eq!(s, 3);
+        i.messages().iter().map(|m| m.message.clone()).collect::<Vec<_>>().join("; ")
+    }
+}
