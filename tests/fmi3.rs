@@ -185,6 +185,11 @@ fn a_mixed_version_system_equals_the_pure_runs() {
         let (mixed, _) = run(&s, &[]);
         assert!(mixed == rows, "an FMI 3.0 {mixed_instance} changes the run");
     }
+    // The shipped example of an FMI 3.0 controller on an FMI 2.0 ship.
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper-fmi3-controller.toml");
+    let example = Scenario::from_file(&file).unwrap();
+    assert_eq!(example.fmus[1].fmu, "fmi3/CourseController");
+    assert!(run(&example, &[]).0 == rows);
     // Jacobi coupling too, by path to the archive rather than by identifier.
     let mut j2 = pure.clone();
     j2.simulation.coupling = helmsman::scenario::Coupling::Jacobi;
