@@ -423,7 +423,7 @@ fn missing_symbol_is_named() {
 // ------------------------------------------------------- mock FMU in Rust
 
 #[cfg(unix)]
-mod mock;
+pub(crate) mod mock;
 
 // ------------------------------------------------ limits on hostile archives
 

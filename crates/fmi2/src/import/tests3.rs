@@ -590,6 +590,35 @@ mod mock3 {
         assert_eq!(fmu.live_instances(), 0);
     }
 
+    #[test]
+    fn the_fmi3_hot_path_does_not_allocate() {
+        use super::super::tests::mock::ALLOCATIONS;
+        let fmu = mock_fmu(GOOD3);
+        let mut i = fmu.instantiate("h", false).unwrap();
+        i.setup_experiment(None, 3.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        let mut y = [0.0; 2];
+        let mut b = [false];
+        let mut n = [0];
+        let mut round = |k: i32, i: &mut Instance| {
+            i.set_real(&[4, 23], &[1.0, f64::from(k)]).unwrap();
+            i.do_step(3.0 + f64::from(k) * 0.01, 0.01, true).unwrap();
+            i.get_real(&[4, 23], &mut y).unwrap();
+            i.set_integer(&[INT_VR], &[k]).unwrap();
+            i.get_integer(&[INT_VR], &mut n).unwrap();
+            i.set_boolean(&[31], &[k % 2 == 0]).unwrap();
+            i.get_boolean(&[31], &mut b).unwrap();
+        };
+        round(0, &mut i); // the mock's maps take their keys
+        let before = ALLOCATIONS.with(std::cell::Cell::get);
+        for k in 1..1000 {
+            round(k, &mut i);
+        }
+        assert_eq!(ALLOCATIONS.with(std::cell::Cell::get) - before, 0);
+        assert_eq!((y, n, b), ([1.0, 999.0], [999], [false]));
+    }
+
     /// fmi3GetInt32 on the Enumeration's value reference, bypassing the split:
     /// what the FMU logged.
     fn int32_on_the_enumeration(i: &mut Instance) -> String {

@@ -609,7 +609,7 @@ fn instance_moves_to_another_thread() {
 struct Counting;
 
 thread_local! {
-    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    pub(crate) static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 // SAFETY: forwards to the system allocator, only counting.
