@@ -1,76 +1,49 @@
-//! The FMI 3.0 functions the importer calls on a Co-Simulation FMU, as typed
-//! function pointers (the signatures of fmi3FunctionTypes.h), resolved once
-//! from the loaded library.
+//! The FMI 3.0 functions the importer calls on a Co-Simulation FMU, resolved
+//! once from the loaded library. Their types are [`crate::abi3`]'s, the one
+//! declaration the exporter and the header check use too; this module only
+//! picks the 27 a Co-Simulation master needs, so an FMU need not export the
+//! Model Exchange, Scheduled Execution or clock functions to be loaded.
 //!
-//! As in [`super::functions`], C enumerations and booleans that the FMU writes
-//! are plain integers here: `fmi3Status` is a `c_int`, and an `fmi3Boolean`
-//! (C `bool`) the FMU returns is read as a byte, so a foreign library storing
-//! some other value cannot make a Rust `bool` undefined behaviour.
+//! As in [`crate::abi3`], C enumerations and booleans are plain integers
+//! (`fmi3StatusC`, `fmi3Boolean` = `u8`): a foreign library may write any
+//! byte, which a Rust `bool` or enum could not hold without undefined behaviour.
 
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::c_void;
 use std::path::Path;
 
 use libloading::Library;
 
 use super::error::ImportError;
-
-/// `fmi3Instance`.
-pub type Fmi3Instance = *mut c_void;
-/// `fmi3FMUState`.
-pub type Fmi3FmuState = *mut c_void;
-/// `fmi3Status` as it crosses the ABI (0 OK … 4 Fatal).
-pub type Fmi3Status = c_int;
-/// `fmi3Boolean` passed to the FMU (C `bool`: 0 or 1).
-pub type Fmi3Bool = bool;
-/// `fmi3Boolean` written by the FMU, read as its byte.
-pub type Fmi3BoolOut = u8;
-/// `fmi3String`.
-pub type Fmi3String = *const c_char;
-
-/// `fmi3LogMessageCallback` (not variadic, unlike FMI 2.0's logger).
-pub type Fmi3LogMessage =
-    unsafe extern "C" fn(environment: *mut c_void, status: Fmi3Status, category: Fmi3String, message: Fmi3String);
-
-/// `fmi3IntermediateUpdateCallback` (never passed: the importer does not ask for intermediate updates).
-pub type Fmi3IntermediateUpdate = unsafe extern "C" fn(
-    environment: *mut c_void,
-    time: f64,
-    set_requested: Fmi3Bool,
-    get_allowed: Fmi3Bool,
-    step_finished: Fmi3Bool,
-    can_return_early: Fmi3Bool,
-    early_return_requested: *mut Fmi3BoolOut,
-    early_return_time: *mut f64,
-);
+use crate::abi3;
+pub use crate::types3::{fmi3Boolean, fmi3FMUState, fmi3Instance, fmi3StatusC, fmi3String};
 
 macro_rules! functions3 {
-    ($($name:ident : fn($($arg:ty),*) -> $ret:ty;)*) => {
-        /// The FMI 3.0 Co-Simulation functions of one loaded library.
-        #[allow(non_snake_case, missing_docs, clippy::unused_unit)]
-        #[derive(Clone, Copy)]
+    ($($name:ident: $alias:ident,)*) => {
+        /// The FMI 3.0 Co-Simulation functions of one loaded library, each as
+        /// its type in [`crate::abi3`].
+        #[allow(non_snake_case, missing_docs)]
+        #[derive(Clone, Copy, Debug)]
         pub struct Functions3 {
-            $(pub $name: unsafe extern "C" fn($($arg),*) -> $ret,)*
+            $(pub $name: abi3::$alias,)*
         }
 
-        impl std::fmt::Debug for Functions3 {
-            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.debug_struct("Functions3").finish_non_exhaustive()
-            }
+        impl Functions3 {
+            /// The names of the functions resolved, in the order of the standard.
+            pub const NAMES: &'static [&'static str] = &[$(stringify!($name)),*];
         }
 
         /// Resolves every function from `library` (loaded from `path`).
         ///
         /// # Safety
         /// `library` must be an FMI 3.0 library, so that each symbol has the
-        /// signature of fmi3FunctionTypes.h that [`Functions3`] declares.
+        /// signature of fmi3FunctionTypes.h that [`crate::abi3`] declares.
         pub(crate) unsafe fn load(library: &Library, path: &Path) -> Result<Functions3, ImportError> {
             Ok(Functions3 {
                 $($name: {
                     let symbol = concat!(stringify!($name), "\0");
-                    // SAFETY: per the caller's contract the symbol has this
-                    // type; the pointer is copied out and used only while the
-                    // library stays loaded (the `Fmu` keeps it).
-                    match unsafe { library.get::<unsafe extern "C" fn($($arg),*) -> $ret>(symbol.as_bytes()) } {
+                    // SAFETY: the address is copied out as a plain pointer while
+                    // the library stays loaded (the `Fmu` keeps it).
+                    let p = match unsafe { library.get::<*const c_void>(symbol.as_bytes()) } {
                         Ok(f) => *f,
                         Err(source) => {
                             return Err(ImportError::MissingSymbol {
@@ -79,7 +52,17 @@ macro_rules! functions3 {
                                 source,
                             })
                         }
+                    };
+                    if p.is_null() {
+                        return Err(ImportError::MissingSymbol {
+                            path: path.to_path_buf(),
+                            symbol: stringify!($name),
+                            source: libloading::Error::DlSymUnknown,
+                        });
                     }
+                    // SAFETY: a non-NULL code address of the function of this
+                    // name, which per the caller's contract has this signature.
+                    unsafe { std::mem::transmute::<*const c_void, abi3::$alias>(p) }
                 },)*
             })
         }
@@ -87,38 +70,31 @@ macro_rules! functions3 {
 }
 
 functions3! {
-    fmi3GetVersion: fn() -> *const c_char;
-    fmi3SetDebugLogging: fn(Fmi3Instance, Fmi3Bool, usize, *const Fmi3String) -> Fmi3Status;
-    fmi3InstantiateCoSimulation: fn(
-        Fmi3String, Fmi3String, Fmi3String, Fmi3Bool, Fmi3Bool, Fmi3Bool, Fmi3Bool,
-        *const u32, usize, *mut c_void, Option<Fmi3LogMessage>, Option<Fmi3IntermediateUpdate>
-    ) -> Fmi3Instance;
-    fmi3FreeInstance: fn(Fmi3Instance) -> ();
-    fmi3EnterInitializationMode: fn(Fmi3Instance, Fmi3Bool, f64, f64, Fmi3Bool, f64) -> Fmi3Status;
-    fmi3ExitInitializationMode: fn(Fmi3Instance) -> Fmi3Status;
-    fmi3Terminate: fn(Fmi3Instance) -> Fmi3Status;
-    fmi3Reset: fn(Fmi3Instance) -> Fmi3Status;
-    fmi3GetFloat64: fn(Fmi3Instance, *const u32, usize, *mut f64, usize) -> Fmi3Status;
-    fmi3SetFloat64: fn(Fmi3Instance, *const u32, usize, *const f64, usize) -> Fmi3Status;
-    fmi3GetInt32: fn(Fmi3Instance, *const u32, usize, *mut i32, usize) -> Fmi3Status;
-    fmi3SetInt32: fn(Fmi3Instance, *const u32, usize, *const i32, usize) -> Fmi3Status;
-    fmi3GetInt64: fn(Fmi3Instance, *const u32, usize, *mut i64, usize) -> Fmi3Status;
-    fmi3SetInt64: fn(Fmi3Instance, *const u32, usize, *const i64, usize) -> Fmi3Status;
-    fmi3GetBoolean: fn(Fmi3Instance, *const u32, usize, *mut Fmi3BoolOut, usize) -> Fmi3Status;
-    fmi3SetBoolean: fn(Fmi3Instance, *const u32, usize, *const Fmi3Bool, usize) -> Fmi3Status;
-    fmi3GetString: fn(Fmi3Instance, *const u32, usize, *mut Fmi3String, usize) -> Fmi3Status;
-    fmi3SetString: fn(Fmi3Instance, *const u32, usize, *const Fmi3String, usize) -> Fmi3Status;
-    fmi3GetFMUState: fn(Fmi3Instance, *mut Fmi3FmuState) -> Fmi3Status;
-    fmi3SetFMUState: fn(Fmi3Instance, Fmi3FmuState) -> Fmi3Status;
-    fmi3FreeFMUState: fn(Fmi3Instance, *mut Fmi3FmuState) -> Fmi3Status;
-    fmi3SerializedFMUStateSize: fn(Fmi3Instance, Fmi3FmuState, *mut usize) -> Fmi3Status;
-    fmi3SerializeFMUState: fn(Fmi3Instance, Fmi3FmuState, *mut u8, usize) -> Fmi3Status;
-    fmi3DeserializeFMUState: fn(Fmi3Instance, *const u8, usize, *mut Fmi3FmuState) -> Fmi3Status;
-    fmi3GetDirectionalDerivative: fn(
-        Fmi3Instance, *const u32, usize, *const u32, usize, *const f64, usize, *mut f64, usize
-    ) -> Fmi3Status;
-    fmi3GetOutputDerivatives: fn(Fmi3Instance, *const u32, usize, *const i32, *mut f64, usize) -> Fmi3Status;
-    fmi3DoStep: fn(
-        Fmi3Instance, f64, f64, Fmi3Bool, *mut Fmi3BoolOut, *mut Fmi3BoolOut, *mut Fmi3BoolOut, *mut f64
-    ) -> Fmi3Status;
+    fmi3GetVersion: GetVersion,
+    fmi3SetDebugLogging: SetDebugLogging,
+    fmi3InstantiateCoSimulation: InstantiateCoSimulation,
+    fmi3FreeInstance: FreeInstance,
+    fmi3EnterInitializationMode: EnterInitializationMode,
+    fmi3ExitInitializationMode: ExitInitializationMode,
+    fmi3Terminate: Terminate,
+    fmi3Reset: Reset,
+    fmi3GetFloat64: GetFloat64,
+    fmi3GetInt32: GetInt32,
+    fmi3GetInt64: GetInt64,
+    fmi3GetBoolean: GetBoolean,
+    fmi3GetString: GetString,
+    fmi3SetFloat64: SetFloat64,
+    fmi3SetInt32: SetInt32,
+    fmi3SetInt64: SetInt64,
+    fmi3SetBoolean: SetBoolean,
+    fmi3SetString: SetString,
+    fmi3GetFMUState: GetFMUState,
+    fmi3SetFMUState: SetFMUState,
+    fmi3FreeFMUState: FreeFMUState,
+    fmi3SerializedFMUStateSize: SerializedFMUStateSize,
+    fmi3SerializeFMUState: SerializeFMUState,
+    fmi3DeserializeFMUState: DeserializeFMUState,
+    fmi3GetDirectionalDerivative: GetDirectionalDerivative,
+    fmi3GetOutputDerivatives: GetOutputDerivatives,
+    fmi3DoStep: DoStep,
 }

@@ -7,13 +7,19 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::error::{CallError, Fmi2Ok, ImportError};
 use super::functions::{Functions, RawStatus};
-use super::functions3::{Fmi3BoolOut, Fmi3String, Functions3};
+use super::functions3::{Functions3, fmi3Boolean, fmi3String};
 use super::logger::{Env, LogMessage, log_message3};
 use super::{Api, Fmu, Inner, ModelDescription, VarKind};
 use crate::types::{
     FMI2_FALSE, FMI2_TRUE, fmi2Boolean, fmi2Byte, fmi2Component, fmi2FMUstate, fmi2Status, fmi2StatusKind, fmi2String,
     fmi2Type,
 };
+
+/// An `fmi3Boolean` argument.
+#[inline]
+fn b3(b: bool) -> fmi3Boolean {
+    u8::from(b)
+}
 
 /// Instance ids, so that an [`FmuState`] is only ever passed to its own instance.
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
@@ -161,10 +167,10 @@ impl Instance {
                     env_ref.instance_name.as_ptr(),
                     inner.guid_c.as_ptr(),
                     inner.resource_location_c.as_ptr(),
-                    false,
-                    logging_on,
-                    false,
-                    false,
+                    b3(false),
+                    b3(logging_on),
+                    b3(false),
+                    b3(false),
                     ptr::null(),
                     0,
                     env.as_ptr().cast(),
@@ -345,7 +351,9 @@ impl Instance {
                 )
             },
             // SAFETY: as above.
-            Api::Fmi3(f) => unsafe { (f.fmi3SetDebugLogging)(self.component, logging_on, ptrs.len(), ptrs.as_ptr()) },
+            Api::Fmi3(f) => unsafe {
+                (f.fmi3SetDebugLogging)(self.component, b3(logging_on), ptrs.len(), ptrs.as_ptr())
+            },
         };
         self.finish(name, mark, s)
     }
@@ -397,10 +405,10 @@ impl Instance {
                 let s = unsafe {
                     f(
                         self.component,
-                        tolerance.is_some(),
+                        b3(tolerance.is_some()),
                         tolerance.unwrap_or(0.0),
                         start,
-                        stop.is_some(),
+                        b3(stop.is_some()),
                         stop.unwrap_or(0.0),
                     )
                 };
@@ -473,9 +481,9 @@ impl Instance {
             }
             Api::Fmi3(f) => {
                 const F: &str = "fmi3DoStep";
-                let mut event: Fmi3BoolOut = 0;
-                let mut terminate: Fmi3BoolOut = 0;
-                let mut early: Fmi3BoolOut = 0;
+                let mut event: fmi3Boolean = 0;
+                let mut terminate: fmi3Boolean = 0;
+                let mut early: fmi3Boolean = 0;
                 let mut last = f64::NAN;
                 // SAFETY: live component; plain values and four valid out-parameters.
                 let s = unsafe {
@@ -483,7 +491,7 @@ impl Instance {
                         self.component,
                         current_communication_point,
                         step_size,
-                        no_set_fmu_state_prior_to_current_point,
+                        b3(no_set_fmu_state_prior_to_current_point),
                         &mut event,
                         &mut terminate,
                         &mut early,
@@ -666,9 +674,9 @@ impl Instance {
             }
             Api::Fmi3(f) => {
                 // Bytes, not `bool`: the FMU may store any byte.
-                let mut stack = [0 as Fmi3BoolOut; SMALL];
+                let mut stack = [0 as fmi3Boolean; SMALL];
                 let mut heap = Vec::new();
-                let buf: &mut [Fmi3BoolOut] = if n <= SMALL {
+                let buf: &mut [fmi3Boolean] = if n <= SMALL {
                     &mut stack[..n]
                 } else {
                     heap.resize(n, 0);
@@ -686,8 +694,7 @@ impl Instance {
         Ok(ok)
     }
 
-    /// `fmi2SetBoolean` (`fmi3SetBoolean`); allocates only for more than 32
-    /// values of FMI 2.0.
+    /// `fmi2SetBoolean` (`fmi3SetBoolean`); allocates only for more than 32 values.
     pub fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<Fmi2Ok, CallError> {
         let name = pick!(self, "fmi2SetBoolean", "fmi3SetBoolean");
         same_len(name, "values", vr.len(), values.len())?;
@@ -709,8 +716,21 @@ impl Instance {
                 // SAFETY: live component; `vr` and `buf` both hold `n` elements.
                 unsafe { (f.fmi2SetBoolean)(self.component, vr.as_ptr(), n, buf.as_ptr()) }
             }
-            // SAFETY: live component; a Rust `bool` is a C `bool`; both slices hold `n` elements.
-            Api::Fmi3(f) => unsafe { (f.fmi3SetBoolean)(self.component, vr.as_ptr(), n, values.as_ptr(), n) },
+            Api::Fmi3(f) => {
+                let mut stack = [0 as fmi3Boolean; SMALL];
+                let mut heap = Vec::new();
+                let buf: &mut [fmi3Boolean] = if n <= SMALL {
+                    &mut stack[..n]
+                } else {
+                    heap.resize(n, 0);
+                    &mut heap
+                };
+                for (b, v) in buf.iter_mut().zip(values) {
+                    *b = b3(*v);
+                }
+                // SAFETY: live component; `vr` and `buf` both hold `n` elements.
+                unsafe { (f.fmi3SetBoolean)(self.component, vr.as_ptr(), n, buf.as_ptr(), n) }
+            }
         };
         self.finish(name, mark, s)
     }
@@ -726,7 +746,7 @@ impl Instance {
             Api::Fmi2(f) => unsafe { (f.fmi2GetString)(self.component, vr.as_ptr(), n, ptrs.as_mut_ptr()) },
             // SAFETY: as above.
             Api::Fmi3(f) => unsafe {
-                (f.fmi3GetString)(self.component, vr.as_ptr(), n, ptrs.as_mut_ptr().cast::<Fmi3String>(), n)
+                (f.fmi3GetString)(self.component, vr.as_ptr(), n, ptrs.as_mut_ptr().cast::<fmi3String>(), n)
             },
         };
         self.finish(name, mark, s)?;

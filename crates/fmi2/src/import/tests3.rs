@@ -195,10 +195,11 @@ mod mock3 {
     use super::super::functions3::*;
     use super::super::*;
     use super::GOOD3;
+    use crate::types3::{fmi3IntermediateUpdateCallback, fmi3LogMessageCallback};
 
     struct Mock {
         env: *mut c_void,
-        log: Option<Fmi3LogMessage>,
+        log: fmi3LogMessageCallback,
         reals: HashMap<u32, f64>,
         ints: HashMap<u32, i64>,
         bools: HashMap<u32, bool>,
@@ -211,12 +212,12 @@ mod mock3 {
 
     /// # Safety
     /// `i` is an instance made by `instantiate`.
-    unsafe fn m<'a>(i: Fmi3Instance) -> &'a mut Mock {
+    unsafe fn m<'a>(i: fmi3Instance) -> &'a mut Mock {
         // SAFETY: per the contract, a live Box<Mock> used by one thread.
         unsafe { &mut *i.cast::<Mock>() }
     }
 
-    fn log(mock: &Mock, status: Fmi3Status, text: &str) {
+    fn log(mock: &Mock, status: fmi3StatusC, text: &str) {
         let c = std::ffi::CString::new(text).unwrap();
         if let Some(f) = mock.log {
             // SAFETY: the importer's callback with its own environment.
@@ -227,24 +228,24 @@ mod mock3 {
     unsafe extern "C" fn version() -> *const c_char {
         c"3.0".as_ptr()
     }
-    unsafe extern "C" fn debug(_: Fmi3Instance, _: Fmi3Bool, _: usize, _: *const Fmi3String) -> Fmi3Status {
+    unsafe extern "C" fn debug(_: fmi3Instance, _: fmi3Boolean, _: usize, _: *const fmi3String) -> fmi3StatusC {
         0
     }
     #[allow(clippy::too_many_arguments)]
     unsafe extern "C" fn instantiate(
-        _name: Fmi3String,
-        token: Fmi3String,
-        resources: Fmi3String,
-        _visible: Fmi3Bool,
-        _logging: Fmi3Bool,
-        event_mode: Fmi3Bool,
-        early_return: Fmi3Bool,
+        _name: fmi3String,
+        token: fmi3String,
+        resources: fmi3String,
+        _visible: fmi3Boolean,
+        _logging: fmi3Boolean,
+        event_mode: fmi3Boolean,
+        early_return: fmi3Boolean,
         _required: *const u32,
         n_required: usize,
         env: *mut c_void,
-        logger: Option<Fmi3LogMessage>,
-        _update: Option<Fmi3IntermediateUpdate>,
-    ) -> Fmi3Instance {
+        logger: fmi3LogMessageCallback,
+        _update: fmi3IntermediateUpdateCallback,
+    ) -> fmi3Instance {
         let mock = Mock {
             env,
             log: logger,
@@ -256,6 +257,7 @@ mod mock3 {
         };
         // SAFETY: the importer passes NUL-terminated strings.
         let (token, resources) = unsafe { (CStr::from_ptr(token), CStr::from_ptr(resources)) };
+        let (event_mode, early_return) = (event_mode != 0, early_return != 0);
         if token != c"{tok-3}" || event_mode || early_return || n_required != 0 {
             log(&mock, 3, &format!("refused: token {token:?}, event mode {event_mode}, early return {early_return}"));
             return std::ptr::null_mut();
@@ -266,21 +268,28 @@ mod mock3 {
         }
         Box::into_raw(Box::new(mock)).cast()
     }
-    unsafe extern "C" fn free(i: Fmi3Instance) {
+    unsafe extern "C" fn free(i: fmi3Instance) {
         // SAFETY: made by `instantiate`, freed once.
         drop(unsafe { Box::from_raw(i.cast::<Mock>()) });
     }
-    unsafe extern "C" fn enter(i: Fmi3Instance, _: Fmi3Bool, _: f64, start: f64, _: Fmi3Bool, _: f64) -> Fmi3Status {
+    unsafe extern "C" fn enter(
+        i: fmi3Instance,
+        _: fmi3Boolean,
+        _: f64,
+        start: f64,
+        _: fmi3Boolean,
+        _: f64,
+    ) -> fmi3StatusC {
         // SAFETY: a live instance.
         let mock = unsafe { m(i) };
         mock.start = start;
         mock.time = start;
         0
     }
-    unsafe extern "C" fn simple(_: Fmi3Instance) -> Fmi3Status {
+    unsafe extern "C" fn simple(_: fmi3Instance) -> fmi3StatusC {
         0
     }
-    unsafe extern "C" fn get_f64(i: Fmi3Instance, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> Fmi3Status {
+    unsafe extern "C" fn get_f64(i: fmi3Instance, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> fmi3StatusC {
         // SAFETY: the importer passes `n` value references and `nv` values.
         let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, nv)) };
         for (r, x) in vr.iter().zip(v) {
@@ -288,7 +297,7 @@ mod mock3 {
         }
         0
     }
-    unsafe extern "C" fn set_f64(i: Fmi3Instance, vr: *const u32, n: usize, v: *const f64, nv: usize) -> Fmi3Status {
+    unsafe extern "C" fn set_f64(i: fmi3Instance, vr: *const u32, n: usize, v: *const f64, nv: usize) -> fmi3StatusC {
         // SAFETY: as above.
         let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, nv)) };
         for (r, x) in vr.iter().zip(v) {
@@ -297,7 +306,7 @@ mod mock3 {
         0
     }
     /// Int32 and Int64 on the right kind only, as the standard requires.
-    fn ints(mock: &mut Mock, vr: &[u32], wide: bool) -> Result<(), Fmi3Status> {
+    fn ints(mock: &mut Mock, vr: &[u32], wide: bool) -> Result<(), fmi3StatusC> {
         for r in vr {
             if (*r == ENUM_VR) != wide {
                 log(mock, 3, &format!("value reference {r} is not of this type"));
@@ -306,7 +315,7 @@ mod mock3 {
         }
         Ok(())
     }
-    unsafe extern "C" fn get_i32(i: Fmi3Instance, vr: *const u32, n: usize, v: *mut i32, nv: usize) -> Fmi3Status {
+    unsafe extern "C" fn get_i32(i: fmi3Instance, vr: *const u32, n: usize, v: *mut i32, nv: usize) -> fmi3StatusC {
         // SAFETY: as above.
         let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, nv)) };
         if let Err(s) = ints(mock, vr, false) {
@@ -317,7 +326,7 @@ mod mock3 {
         }
         0
     }
-    unsafe extern "C" fn set_i32(i: Fmi3Instance, vr: *const u32, n: usize, v: *const i32, nv: usize) -> Fmi3Status {
+    unsafe extern "C" fn set_i32(i: fmi3Instance, vr: *const u32, n: usize, v: *const i32, nv: usize) -> fmi3StatusC {
         // SAFETY: as above.
         let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, nv)) };
         if let Err(s) = ints(mock, vr, false) {
@@ -328,7 +337,7 @@ mod mock3 {
         }
         0
     }
-    unsafe extern "C" fn get_i64(i: Fmi3Instance, vr: *const u32, n: usize, v: *mut i64, nv: usize) -> Fmi3Status {
+    unsafe extern "C" fn get_i64(i: fmi3Instance, vr: *const u32, n: usize, v: *mut i64, nv: usize) -> fmi3StatusC {
         // SAFETY: as above.
         let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, nv)) };
         if let Err(s) = ints(mock, vr, true) {
@@ -339,7 +348,7 @@ mod mock3 {
         }
         0
     }
-    unsafe extern "C" fn set_i64(i: Fmi3Instance, vr: *const u32, n: usize, v: *const i64, nv: usize) -> Fmi3Status {
+    unsafe extern "C" fn set_i64(i: fmi3Instance, vr: *const u32, n: usize, v: *const i64, nv: usize) -> fmi3StatusC {
         // SAFETY: as above.
         let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, nv)) };
         if let Err(s) = ints(mock, vr, true) {
@@ -350,7 +359,7 @@ mod mock3 {
         }
         0
     }
-    unsafe extern "C" fn get_bool(i: Fmi3Instance, vr: *const u32, n: usize, v: *mut u8, nv: usize) -> Fmi3Status {
+    unsafe extern "C" fn get_bool(i: fmi3Instance, vr: *const u32, n: usize, v: *mut u8, nv: usize) -> fmi3StatusC {
         // SAFETY: as above.
         let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, nv)) };
         for (r, x) in vr.iter().zip(v) {
@@ -359,36 +368,37 @@ mod mock3 {
         }
         0
     }
-    unsafe extern "C" fn set_bool(i: Fmi3Instance, vr: *const u32, n: usize, v: *const bool, nv: usize) -> Fmi3Status {
+    unsafe extern "C" fn set_bool(i: fmi3Instance, vr: *const u32, n: usize, v: *const u8, nv: usize) -> fmi3StatusC {
         // SAFETY: as above.
         let (mock, vr, v) = unsafe { (m(i), std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, nv)) };
         for (r, x) in vr.iter().zip(v) {
-            mock.bools.insert(*r, *x);
+            assert!(*x <= 1, "fmi3True is 1");
+            mock.bools.insert(*r, *x != 0);
         }
         0
     }
     unsafe extern "C" fn get_str(
-        _: Fmi3Instance,
+        _: fmi3Instance,
         _: *const u32,
         n: usize,
-        v: *mut Fmi3String,
+        v: *mut fmi3String,
         nv: usize,
-    ) -> Fmi3Status {
+    ) -> fmi3StatusC {
         // SAFETY: as above.
         let v = unsafe { std::slice::from_raw_parts_mut(v, nv.min(n)) };
         v.fill(c"mock".as_ptr());
         0
     }
     unsafe extern "C" fn set_str(
-        _: Fmi3Instance,
+        _: fmi3Instance,
         _: *const u32,
         _: usize,
-        _: *const Fmi3String,
+        _: *const fmi3String,
         _: usize,
-    ) -> Fmi3Status {
+    ) -> fmi3StatusC {
         0
     }
-    unsafe extern "C" fn get_state(_: Fmi3Instance, s: *mut Fmi3FmuState) -> Fmi3Status {
+    unsafe extern "C" fn get_state(_: fmi3Instance, s: *mut fmi3FMUState) -> fmi3StatusC {
         // SAFETY: a valid out-parameter; `*s` is NULL (new) or one of ours.
         unsafe {
             if (*s).is_null() {
@@ -397,7 +407,7 @@ mod mock3 {
         }
         0
     }
-    unsafe extern "C" fn free_state(_: Fmi3Instance, s: *mut Fmi3FmuState) -> Fmi3Status {
+    unsafe extern "C" fn free_state(_: fmi3Instance, s: *mut fmi3FMUState) -> fmi3StatusC {
         // SAFETY: a state made by `get_state`, freed once.
         unsafe {
             drop(Box::from_raw((*s).cast::<u64>()));
@@ -405,20 +415,20 @@ mod mock3 {
         }
         0
     }
-    unsafe extern "C" fn set_state(_: Fmi3Instance, _: Fmi3FmuState) -> Fmi3Status {
+    unsafe extern "C" fn set_state(_: fmi3Instance, _: fmi3FMUState) -> fmi3StatusC {
         0
     }
-    unsafe extern "C" fn state_size(_: Fmi3Instance, _: Fmi3FmuState, size: *mut usize) -> Fmi3Status {
+    unsafe extern "C" fn state_size(_: fmi3Instance, _: fmi3FMUState, size: *mut usize) -> fmi3StatusC {
         // SAFETY: a valid out-parameter.
         unsafe { *size = 8 };
         0
     }
-    unsafe extern "C" fn serialize(_: Fmi3Instance, _: Fmi3FmuState, b: *mut u8, n: usize) -> Fmi3Status {
+    unsafe extern "C" fn serialize(_: fmi3Instance, _: fmi3FMUState, b: *mut u8, n: usize) -> fmi3StatusC {
         // SAFETY: `n` bytes.
         unsafe { std::slice::from_raw_parts_mut(b, n) }.fill(7);
         0
     }
-    unsafe extern "C" fn deserialize(i: Fmi3Instance, _: *const u8, n: usize, s: *mut Fmi3FmuState) -> Fmi3Status {
+    unsafe extern "C" fn deserialize(i: fmi3Instance, _: *const u8, n: usize, s: *mut fmi3FMUState) -> fmi3StatusC {
         if n != 8 {
             // SAFETY: a live instance.
             log(unsafe { m(i) }, 3, &format!("a serialized state has 8 bytes, not {n}"));
@@ -429,7 +439,7 @@ mod mock3 {
     }
     #[allow(clippy::too_many_arguments)]
     unsafe extern "C" fn dd(
-        _: Fmi3Instance,
+        _: fmi3Instance,
         _: *const u32,
         _: usize,
         _: *const u32,
@@ -438,32 +448,32 @@ mod mock3 {
         _: usize,
         _: *mut f64,
         _: usize,
-    ) -> Fmi3Status {
+    ) -> fmi3StatusC {
         3
     }
     unsafe extern "C" fn od(
-        _: Fmi3Instance,
+        _: fmi3Instance,
         _: *const u32,
         _: usize,
         _: *const i32,
         _: *mut f64,
         _: usize,
-    ) -> Fmi3Status {
+    ) -> fmi3StatusC {
         3
     }
     /// From t = 1 it asks to terminate; from t = 2 it returns early half-way;
     /// otherwise it takes the step and (wrongly, without event mode) flags an event.
     #[allow(clippy::too_many_arguments)]
     unsafe extern "C" fn do_step(
-        i: Fmi3Instance,
+        i: fmi3Instance,
         t: f64,
         h: f64,
-        _: Fmi3Bool,
+        _: fmi3Boolean,
         event: *mut u8,
         terminate: *mut u8,
         early: *mut u8,
         last: *mut f64,
-    ) -> Fmi3Status {
+    ) -> fmi3StatusC {
         // SAFETY: a live instance and four valid out-parameters.
         unsafe {
             let mock = m(i);
