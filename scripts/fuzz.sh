@@ -5,8 +5,9 @@
 #   scripts/fuzz.sh [seconds-per-target] [target ...]    (default: 60 s, every target)
 #
 # Targets are the files of fuzz/fuzz_targets/: fmi_calls (bytes as a sequence
-# of FMI calls on one instance; the first byte picks the model) and deserialize
-# (bytes fed to fmi2DeSerializeFMUstate). Each runs for the given time,
+# of FMI 2.0 calls on one instance; the first byte picks the model), fmi3_calls
+# (the same for the FMI 3.0 functions) and deserialize (bytes fed to
+# fmi2DeSerializeFMUstate). Each runs for the given time,
 # starting from the committed seeds (fuzz/seeds/<target>/) plus what earlier
 # runs found (fuzz/corpus/<target>/, not committed); crashes land in
 # fuzz/artifacts/<target>/.
@@ -38,8 +39,9 @@ sanitizer=${FUZZ_SANITIZER:-none}
 
 # Coverage (libFuzzer's "cov", edges reached) once the seeds are loaded, with
 # no sanitizer, on a fresh clone (seeds only): measured 1730 (fmi_calls) and
-# 1321 (deserialize); a harness that stops reaching the models falls far below.
-declare -A floor=([fmi_calls]=1200 [deserialize]=900)
+# 1321 (deserialize), 3732 (fmi3_calls); a harness that stops reaching the
+# models falls far below.
+declare -A floor=([fmi_calls]=1200 [deserialize]=900 [fmi3_calls]=2600)
 
 # cargo-fuzz passes -Z flags (sanitizer coverage); RUSTC_BOOTSTRAP lets the
 # stable toolchain of this project accept them, so no nightly is needed.

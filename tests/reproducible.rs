@@ -132,6 +132,14 @@ fn a_second_clean_build_elsewhere_gives_byte_identical_archives() {
             let differ: Vec<&str> = a.iter().zip(&b).filter(|(x, y)| x != y).map(|(x, _)| x.0.as_str()).collect();
             failures.push(format!("{id}.fmu differs between the two builds (entries {differ:?})"));
         }
+        // The FMI 3.0 twin from the same second build.
+        let second3 = package::fmu_archive3(info, &platforms, &binaries).unwrap();
+        let path3 = fmu_dir.join("fmi3").join(format!("{id}.fmu"));
+        if std::fs::read(&path3).is_ok_and(|b| b == second3) {
+            println!("fmi3/{id}.fmu: {} bytes, byte-identical", second3.len());
+        } else {
+            failures.push(format!("fmi3/{id}.fmu differs between the two builds (or is missing)"));
+        }
         // No absolute path of either build in any binary.
         for (name, data) in entries(&path).iter().filter(|(n, _)| n.starts_with("binaries/")) {
             for p in &forbidden {
