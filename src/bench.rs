@@ -96,6 +96,9 @@ pub struct BenchReport {
     pub fmi_closed_loop_s: f64,
     /// fmi_closed_loop_s / inprocess_closed_loop_s.
     pub fmi_over_inprocess: f64,
+    /// The same closed loop through the FMI 3.0 archives (`--fmi 3`), median
+    /// s per run; `None` when they are not built.
+    pub fmi3_closed_loop_s: Option<f64>,
     /// fmi2DoStep of NomotoShip (0.01 s step), seconds per call.
     pub do_step_ship_s: f64,
     /// fmi2DoStep of CourseController, seconds per call.
@@ -249,6 +252,16 @@ pub fn tune_paper(scenario: &Scenario, cache: &FmuCache, threads: Option<usize>)
 /// Runs of the tuning measurement; its minimum is reported.
 const TUNE_REPEATS: usize = 3;
 
+/// A system over the FMI 3.0 archives of the paper scenario, or `None` if
+/// `fmu_dir/fmi3/` does not hold them.
+fn fmi3_system(cache: &mut FmuCache) -> Result<Option<System>> {
+    let scenario = Scenario::paper().with_fmi_version(3)?;
+    if !cache.has_all(&scenario) {
+        return Ok(None);
+    }
+    System::new(&scenario, cache, &[]).map(Some)
+}
+
 /// Runs every measurement; `tune_threads` as for `helmsman tune --threads`.
 /// `progress` is told the name of each measurement as it starts.
 pub fn run(cache: &FmuCache, tune_threads: Option<usize>, mut progress: impl FnMut(&str)) -> Result<BenchReport> {
@@ -262,13 +275,28 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>, mut progress: impl FnM
     progress("paper scenario, in-process and through the FMUs");
     let scenario = Scenario::paper();
     let mut sys = System::new(&scenario, &mut cache, &[])?;
-    let [inprocess, fmi] = interleaved(
-        20,
-        Duration::from_secs(3),
-        &mut [&mut || inprocess_closed_loop().map(|_| ()), &mut || sys.run(&[], |_, _| {}).map(|_| ())],
-    )?;
+    // The runs that are compared with each other are interleaved, so that
+    // they share the machine's load.
+    let budget = Duration::from_secs(3);
+    let mut in_process = || inprocess_closed_loop().map(|_| ());
+    let mut fmi2 = || sys.run(&[], |_, _| {}).map(|_| ());
+    let (inprocess, fmi, fmi3) = match fmi3_system(&mut cache)? {
+        Some(mut sys3) => {
+            let [a, b, c] = interleaved(
+                20,
+                budget,
+                &mut [&mut in_process, &mut fmi2, &mut || sys3.run(&[], |_, _| {}).map(|_| ())],
+            )?;
+            (a, b, Some(c))
+        }
+        None => {
+            let [a, b] = interleaved(20, budget, &mut [&mut in_process, &mut fmi2])?;
+            (a, b, None)
+        }
+    };
     let inprocess = keep("inprocess_closed_loop_s", inprocess);
     let fmi = keep("fmi_closed_loop_s", fmi);
+    let fmi3 = fmi3.map(|s| keep("fmi3_closed_loop_s", s));
 
     progress("fmi2DoStep of each FMU");
     let ship = keep("do_step_ship_s", do_step_cost(&mut cache, "NomotoShip")?);
@@ -306,6 +334,7 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>, mut progress: impl FnM
         inprocess_closed_loop_s: inprocess,
         fmi_closed_loop_s: fmi,
         fmi_over_inprocess: fmi / inprocess,
+        fmi3_closed_loop_s: fmi3,
         do_step_ship_s: ship,
         do_step_controller_s: controller,
         do_step_reference_s: reference,
@@ -331,6 +360,7 @@ impl BenchReport {
         let rows: [(&str, &str, &dyn Fn(f64) -> String); 11] = [
             ("paper scenario in-process (15 001 samples)", "inprocess_closed_loop_s", &ms),
             ("paper scenario through the FMUs (Rust master)", "fmi_closed_loop_s", &ms),
+            ("paper scenario through the FMI 3.0 FMUs (Rust master)", "fmi3_closed_loop_s", &ms),
             ("fmi2DoStep NomotoShip", "do_step_ship_s", &us),
             ("fmi2DoStep CourseController", "do_step_controller_s", &us),
             ("fmi2DoStep HeadingReference", "do_step_reference_s", &us),
@@ -339,7 +369,6 @@ impl BenchReport {
             ("fmi2GetFMUstate + fmi2SetFMUstate", "get_set_state_s", &us),
             ("fmi2SerializeFMUstate + fmi2DeSerializeFMUstate", "serialize_state_s", &us),
             (&tune, "tune_20x20_s", &sec),
-            ("", "", &sec),
         ];
         let mut out = String::from("| measurement | min | median | max | runs |\n|---|---|---|---|---|\n");
         for (label, key, unit) in rows {
@@ -354,6 +383,12 @@ impl BenchReport {
             }
             if key == "fmi_closed_loop_s" {
                 out.push_str(&format!("| ratio FMI / in-process (minima) | {:.2}× | | | |\n", self.fmi_over_inprocess));
+            }
+            if let (true, Some(s3)) = (key == "fmi3_closed_loop_s", self.fmi3_closed_loop_s) {
+                out.push_str(&format!(
+                    "| ratio FMI 3.0 / FMI 2.0 (minima) | {:.2}× | | | |\n",
+                    s3 / self.fmi_closed_loop_s
+                ));
             }
         }
         for b in &self.busy {
