@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{3d2e2432-b3b1-510a-ad6b-9e1168f30505}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{9d13b620-e60a-5a4c-b87f-f04310af5fe6}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -107,7 +107,7 @@
       <Real unit="1/s" start="0.1"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="lambda1" valueReference="21" description="λ1, gain of the ζ channel (eq. 30)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="lambda1" valueReference="21" description="λ1, gain of the ζ channel (eq. 30), laws 1 and 3 (law 4: law4_lambda1)" causality="parameter" variability="tunable" initial="exact">
       <Real start="2"/>
     </ScalarVariable>
     <!-- index 20 -->
@@ -119,7 +119,7 @@
       <Real start="0.4356"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="eps1" valueReference="24" description="ε1, learning rate of the tuning law (eq. 33)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="eps1" valueReference="24" description="ε1, learning rate of the tuning law (eq. 33), laws 1 and 3 (law 4: law4_eps1)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.1"/>
     </ScalarVariable>
     <!-- index 23 -->
@@ -135,7 +135,7 @@
       <Real unit="s" start="50"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="mu1" valueReference="28" description="μ1, L2-gain attenuation level (eq. 51), &gt; 0" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="mu1" valueReference="28" description="μ1, L2-gain attenuation level (eq. 51), &gt; 0, laws 1 and 3 (law 4: law4_mu1)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.25"/>
     </ScalarVariable>
     <!-- index 27 -->
@@ -183,7 +183,7 @@
       <Integer min="1" max="4" start="1"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="svm_dictionary" valueReference="44" description="Support vectors: false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="svm_dictionary" valueReference="44" description="Support vectors of laws 1 and 3 (law 4: law4_svm_dictionary): false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 39 -->
@@ -238,6 +238,42 @@
     <ScalarVariable name="heading_weight" valueReference="76" description="Law 4: weight w &gt; 0 of the heading term of the Lyapunov function (C10)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.35"/>
     </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="rudder_limit_commanded" valueReference="80" description="Indication: |rudder_command| &gt;= command_limit (the command is clamped, or asks for the stop)" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="rudder_limit_reached" valueReference="81" description="Indication: measured |rudder_angle| &gt;= 0.999·command_limit" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="off_heading_alarm" valueReference="82" description="Alarm: |heading_desired − heading| &gt; off_heading_limit at every sample for at least off_heading_delay" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="off_heading_limit" valueReference="83" description="Heading error beyond which the off-heading alarm counts, &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" start="0.08726646259971647"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="off_heading_delay" valueReference="84" description="Time the heading error must stay beyond off_heading_limit before the alarm" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" min="0" start="30"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="law4_lambda1" valueReference="85" description="Law 4: λ1 of its yaw-rate stage, c2 = λ1·T + 1/(4μ1²) (C5)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="law4_mu1" valueReference="86" description="Law 4: L2-gain attenuation level μ1 (C11), &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real min="0" start="2"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="law4_eps1" valueReference="87" description="Law 4: learning rate ε1 of its tuning law (C12)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="3"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="law4_svm_dictionary" valueReference="88" description="Law 4: support vectors, true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s], false = x(k−1), x(k−2) (eq. 48)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -257,24 +293,30 @@
       <Unknown index="42" dependencies="2 3 4 5 6 7"/>
       <Unknown index="43" dependencies="2 3 4 5 6 7"/>
       <Unknown index="44" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="52" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="53" dependencies="7"/>
+      <Unknown index="54" dependencies="2 5"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
+      <Unknown index="8" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="14" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="15" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="16" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="17" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="39" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="40" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="41" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="42" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="43" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="44" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
+      <Unknown index="13" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="14" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="15" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="16" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="17" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="39" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="40" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="41" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="42" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="43" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="44" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="52" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="53" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
+      <Unknown index="54" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -3,8 +3,7 @@
 //! figures, and checks the claims the README makes from them.
 
 use helmsman::experiment::{
-    ANGLES, CourseChange, HARD_CASE, MC_VARIANTS, Reference, Results, Ship, Svm, course_change, mc_row, mc_run,
-    mismatches,
+    ANGLES, CourseChange, MC_VARIANTS, Reference, Results, Ship, Svm, course_change, mc_row, mc_run, mismatches,
 };
 
 fn stored() -> Results {
@@ -104,9 +103,7 @@ fn the_landscape_is_no_longer_flat() {
     // Spot-check grid points of the law 4 landscape.
     for (i, j) in [(0, 0), (3, 4), (6, 8)] {
         let x = [law4.sigma[i], law4.eps1[j], 0.1];
-        let m = HARD_CASE;
-        let mut s = helmsman::experiment::mc_scenario(4, Svm::Dictionary, &m);
-        (s.controller.sigma, s.controller.eps1, s.controller.eps2) = (x[0], x[1], x[2]);
+        let s = helmsman::experiment::law4_design(&x);
         let f = models::simulate(&s, |_| {}).map_or(f64::INFINITY, |m| m.yaw_rate_rmse);
         close(f, law4.fitness[i][j], &format!("landscape at σ = {}, ε1 = {}", x[0], x[1]));
     }
@@ -128,4 +125,52 @@ fn the_law4_example_scenario_through_the_fmus_is_the_in_process_run() {
     let worst = fmu_heading.iter().zip(&samples).map(|(a, s)| (a - s.heading).abs()).fold(0.0, f64::max);
     println!("law 4, 90° through the FMUs vs in-process: max |Δψ| = {worst:e} rad");
     assert!(worst < 1e-12);
+}
+
+#[test]
+fn law4_at_its_start_values_converges_everywhere_and_beats_the_paper_laws() {
+    use helmsman::experiment::start_values::{self, CONTENDERS, GEAR_STUDY_HEADINGS};
+    let results = stored();
+    let st = &results.start_values;
+    assert_eq!(st.scenarios, start_values::scenarios(results.mismatches.len()), "the scenario list changed");
+    // Recompute every 20th case (its four scenarios) for every contender.
+    for (i, sc) in st.scenarios.iter().enumerate().filter(|(_, sc)| sc.case % 20 == 0) {
+        for (&(law, svm), runs) in CONTENDERS.iter().zip(&st.runs) {
+            assert_eq!((runs.law, runs.svm_enabled), (law, svm));
+            let (rmse, tail) = start_values::run(law, svm, &results.mismatches[sc.case], sc);
+            let what = format!("law {law} svm {svm} {sc:?}");
+            close(rmse, runs.rmse_deg[i], &format!("{what} RMSE"));
+            close(tail, runs.tail_deg[i], &format!("{what} tail"));
+        }
+    }
+    let (common, summary) = start_values::summarize(&st.runs);
+    assert_eq!((common, &summary), (st.common, &st.summary), "the summary is not that of the stored runs");
+    let get = |law, svm| summary.iter().find(|s| s.law == law && s.svm_enabled == svm).expect("a row");
+    let (on, off) = (get(4, true), get(4, false));
+    let best_median = summary.iter().filter(|s| s.law <= 3).map(|s| s.median_common_deg).fold(f64::MAX, f64::min);
+    let best_p90 = summary.iter().filter(|s| s.law <= 3).map(|s| s.p90_common_deg).fold(f64::MAX, f64::min);
+    let cut = off.median_all_deg / on.median_all_deg - 1.0;
+    println!(
+        "law 4 at start values: converged {}/{}; median {:.4}° (best paper law {best_median:.4}°), p90 {:.4}° \
+         ({best_p90:.4}°) on {common} scenarios; SVM off +{:.0} % median",
+        on.converged,
+        st.scenarios.len(),
+        on.median_common_deg,
+        on.p90_common_deg,
+        100.0 * cut
+    );
+    assert_eq!(on.converged, st.scenarios.len(), "law 4 must converge on every scenario");
+    assert!(common > st.scenarios.len() / 2, "the comparison needs the paper laws to converge somewhere");
+    assert!(on.median_common_deg <= best_median && on.p90_common_deg <= best_p90);
+    assert!(cut >= 0.30, "the SVM must earn its place: off is only {:.0} % worse", 100.0 * cut);
+    // The steering-gear study: law 4 holds at every ψ(0); the paper laws fail where the table says.
+    for h in GEAR_STUDY_HEADINGS {
+        let new = start_values::gear_study_run(4, h);
+        assert!(new.holds, "law 4 fails the steering-gear study at ψ(0) = {h}°: tail {}°", new.tail_deg);
+    }
+    for old in st.steering_gear.iter().filter(|r| r.heading_start_deg == 10.0) {
+        let new = start_values::gear_study_run(old.law, 10.0);
+        assert_eq!(new.holds, old.holds, "law {} at ψ(0) = 10°", old.law);
+        close(new.tail_deg, old.tail_deg, &format!("law {} tail at ψ(0) = 10°", old.law));
+    }
 }

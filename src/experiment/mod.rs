@@ -12,6 +12,7 @@
 //! figures. The command line lives in the binary.
 
 mod report;
+pub mod start_values;
 
 pub use report::{report, write};
 
@@ -207,43 +208,35 @@ pub struct Results {
     pub landscapes: Vec<Landscape>,
     /// PSO re-runs.
     pub pso: Vec<PsoRerun>,
+    /// Every law at its start values: the Monte Carlo and the steering-gear study.
+    pub start_values: start_values::StartValueStudy,
 }
 
-/// Law 4's settings for the paper ship with the ±35°, 2.3 °/s gear (docs/law4.md).
-pub fn law4_nomoto(c: &mut ControllerParams) {
-    c.law = Law::SvmL2Filtered;
-    c.lambda1 = 0.3;
-    c.mu1 = 2.0;
-    c.eps1 = 3.0;
-    c.svm_dictionary = true;
-}
-
-/// The controller of `law` on `ship` (laws 1–3: the paper's gains on the
-/// Nomoto ship, the retuned gains of examples/mariner-course-change.toml on
-/// the Mariner), clamped at the gear's 35°.
+/// The controller of `law` on `ship`, clamped at the gear's 35°: laws 1–3
+/// with the paper's gains on the Nomoto ship and the retuned gains of
+/// examples/mariner-course-change.toml on the Mariner; law 4 at its start
+/// values on both, given only the Mariner's nominal model (`helmsman identify`).
 pub fn controller(ship: Ship, law: i32) -> ControllerParams {
     let mut c = ControllerParams { law: Law::from_i32(law).expect("law 1..=4"), ..Default::default() };
     c.command_limit_enabled = true;
     c.command_limit = GEAR_LIMIT;
-    match ship {
-        Ship::Nomoto => {
-            if law == 4 {
-                law4_nomoto(&mut c);
-            }
-        }
-        Ship::Mariner => {
-            (c.k, c.t, c.alpha, c.t_e) = (MARINER_K, MARINER_T, MARINER_ALPHA, 1.0);
+    if ship == Ship::Mariner {
+        (c.k, c.t, c.alpha, c.t_e) = (MARINER_K, MARINER_T, MARINER_ALPHA, 1.0);
+        if law != 4 {
             (c.lambda, c.lambda1, c.lambda2) = (0.0735, 0.495, 0.13);
-            if law == 4 {
-                c.law = Law::SvmL2Filtered;
-                // ε1 = 0.5 already ends 30–90° turns in a limit cycle on this ship.
-                c.eps1 = 0.1;
-                c.svm_dictionary = true;
-                (c.svm_rate_scale, c.svm_accel_scale) = (0.01, 0.0005);
-            }
         }
     }
     c
+}
+
+/// Sets the support vectors and the learning rate ε1 of the law in use
+/// (law 4 has its own `law4_*` copies).
+pub fn set_svm(c: &mut ControllerParams, dictionary: bool, eps1: f64) {
+    if c.law == Law::SvmL2Filtered {
+        (c.law4_svm_dictionary, c.law4_eps1) = (dictionary, eps1);
+    } else {
+        (c.svm_dictionary, c.eps1) = (dictionary, eps1);
+    }
 }
 
 fn course_scenario(ship: Ship, reference: Reference, c: ControllerParams, angle_deg: f64) -> ClosedLoopScenario {
@@ -365,11 +358,9 @@ pub fn mc_scenario(law: i32, svm: Svm, m: &Mismatch) -> ClosedLoopScenario {
     c.alpha = s.ship.alpha * m.alpha_factor;
     match svm {
         Svm::Off => c.svm_enabled = false,
-        Svm::Paper => {
-            (c.svm_dictionary, c.eps1) = (false, ControllerParams::default().eps1);
-        }
-        Svm::PaperFast => (c.svm_dictionary, c.eps1) = (false, 3.0),
-        Svm::Dictionary => (c.svm_dictionary, c.eps1) = (true, 3.0),
+        Svm::Paper => set_svm(&mut c, false, ControllerParams::default().eps1),
+        Svm::PaperFast => set_svm(&mut c, false, 3.0),
+        Svm::Dictionary => set_svm(&mut c, true, 3.0),
     }
     s.controller = c;
     s
@@ -435,9 +426,9 @@ fn paper_design(x: &[f64]) -> ClosedLoopScenario {
 }
 
 /// Law 4 with the dictionary on the hard mismatch case at σ, ε1, ε2.
-fn law4_design(x: &[f64]) -> ClosedLoopScenario {
+pub fn law4_design(x: &[f64]) -> ClosedLoopScenario {
     let mut s = mc_scenario(4, Svm::Dictionary, &HARD_CASE);
-    (s.controller.sigma, s.controller.eps1, s.controller.eps2) = (x[0], x[1], x[2]);
+    (s.controller.sigma, s.controller.law4_eps1, s.controller.eps2) = (x[0], x[1], x[2]);
     s
 }
 
@@ -500,6 +491,9 @@ pub fn compute(opts: &ExperimentOptions, mut progress: impl FnMut(&str)) -> Resu
         .map(|&(law, svm)| mc_row(law, svm, cases.par_iter().map(|m| mc_run(law, svm, m)).collect()))
         .collect();
 
+    progress(&format!("start values: {} scenarios x {} controllers", 4 * cases.len(), start_values::CONTENDERS.len()));
+    let start_values = start_values::compute(&cases);
+
     progress("landscapes and PSO");
     let d = ControllerParams::default();
     let landscapes = vec![
@@ -524,6 +518,7 @@ pub fn compute(opts: &ExperimentOptions, mut progress: impl FnMut(&str)) -> Resu
             opts.seed,
         )?,
     ];
-    let results = Results { seed: opts.seed, course_changes, mismatches: cases, monte_carlo, landscapes, pso };
+    let results =
+        Results { seed: opts.seed, course_changes, mismatches: cases, monte_carlo, landscapes, pso, start_values };
     Ok(Studies { results, course_runs })
 }

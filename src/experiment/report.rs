@@ -178,7 +178,8 @@ pub fn report(r: &Results) -> String {
     let _ = writeln!(
         o,
         "Both ships start at rest on course 0 and turn to starboard; no disturbance. Laws 1–3 with the paper's gains \
-         (Mariner: the retuned gains of `examples/mariner-course-change.toml`), law 4 with the settings of docs/law4.md; \
+         (Mariner: the retuned gains of `examples/mariner-course-change.toml`), law 4 at its start values (Mariner: given \
+         only its nominal K, T, α, T_E); \
          every command clamped at 35°. *Completed* = within 1° for the last 100 s, overshoot < 5°, heading \
          peak-to-peak over the last 100 s < 0.5° (no sustained oscillation). NomotoShip runs 400 s at 0.01 s, \
          MarinerShip 800 s at 0.1 s.\n"
@@ -236,6 +237,7 @@ pub fn report(r: &Results) -> String {
         );
     }
     let _ = writeln!(o, "\n![Monte Carlo]({FIGURES}/monte-carlo.svg)\n");
+    start_values::report(&mut o, &r.start_values, r.seed);
     let _ = writeln!(o, "## The PSO landscape\n");
     let _ = writeln!(
         o,

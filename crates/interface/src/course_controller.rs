@@ -7,7 +7,7 @@
 //! t_k; `fmi2DoStep(t_k, h)` then advances the tuning law with the t_k values.
 
 use fmi2::{DefaultExperiment, Model, ModelInfo, Variable as V, units};
-use models::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
+use models::{AlarmState, ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Indications, Law};
 use serde::{Deserialize, Serialize};
 
 /// The start values: the paper's gains, PSO result and nominal model.
@@ -51,6 +51,12 @@ const FEEDTHROUGH_AND_PARAMETERS: &[u32] = &[
     FILTER_OMEGA,
     FILTER_MARGIN,
     HEADING_WEIGHT,
+    LAW4_LAMBDA1,
+    LAW4_MU1,
+    LAW4_EPS1,
+    LAW4_SVM_DICTIONARY,
+    OFF_HEADING_LIMIT,
+    OFF_HEADING_DELAY,
 ];
 
 const fn input(name: &'static str, vr: u32, description: &'static str, unit: fmi2::Unit) -> V {
@@ -65,6 +71,15 @@ const fn feedthrough(name: &'static str, vr: u32, description: &'static str, dep
 /// A Lagrangian factor: internal state, changes only in fmi2DoStep.
 const fn factor(name: &'static str, vr: u32, description: &'static str) -> V {
     V::real(name, vr, description).output().discrete().initially_depends_on(&[])
+}
+
+/// A Boolean indication at t_k: discrete, direct feedthrough from `deps`.
+const fn indication(name: &'static str, vr: u32, description: &'static str, deps: &'static [u32]) -> V {
+    V::boolean(name, vr, description)
+        .output()
+        .discrete()
+        .depends_on(deps)
+        .initially_depends_on(FEEDTHROUGH_AND_PARAMETERS)
 }
 
 /// A tunable gain of the laws.
@@ -104,13 +119,13 @@ fmi2::fmu_variables! {
         => get(m.outputs().delta_d);
     LAMBDA = 20: real via gain("lambda", "λ of ζ = ė + λ·e (eq. 14)").start(P.lambda).unit(units::PER_S)
         => field(m.controller.params.lambda);
-    LAMBDA1 = 21: real via gain("lambda1", "λ1, gain of the ζ channel (eq. 30)").start(P.lambda1)
+    LAMBDA1 = 21: real via gain("lambda1", "λ1, gain of the ζ channel (eq. 30), laws 1 and 3 (law 4: law4_lambda1)").start(P.lambda1)
         => field(m.controller.params.lambda1);
     LAMBDA2 = 22: real via gain("lambda2", "λ2, gain of the ξ channel (eq. 30)").start(P.lambda2)
         => field(m.controller.params.lambda2);
     SIGMA = 23: real via gain("sigma", "σ, width of the Gaussian kernel (eq. 46), > 0").start(P.sigma)
         => field(m.controller.params.sigma);
-    EPS1 = 24: real via gain("eps1", "ε1, learning rate of the tuning law (eq. 33)").start(P.eps1)
+    EPS1 = 24: real via gain("eps1", "ε1, learning rate of the tuning law (eq. 33), laws 1 and 3 (law 4: law4_eps1)").start(P.eps1)
         => field(m.controller.params.eps1);
     EPS2 = 25: real via gain("eps2", "ε2, leakage rate of the tuning law (eq. 33)").start(P.eps2)
         => field(m.controller.params.eps2);
@@ -118,7 +133,7 @@ fmi2::fmu_variables! {
         => field(m.controller.params.k1);
     K2 = 27: real via gain("k2", "k2, yaw-rate-error gain of the PD law (eq. 50)").start(P.k2).unit(units::S)
         => field(m.controller.params.k2);
-    MU1 = 28: real via gain("mu1", "μ1, L2-gain attenuation level (eq. 51), > 0").start(P.mu1)
+    MU1 = 28: real via gain("mu1", "μ1, L2-gain attenuation level (eq. 51), > 0, laws 1 and 3 (law 4: law4_mu1)").start(P.mu1)
         => field(m.controller.params.mu1);
     R2 = 29: real via gain("r2", "r2, weight of ė in the evaluation signal (eq. 51)").start(P.r2)
         => field(m.controller.params.r2);
@@ -152,7 +167,7 @@ fmi2::fmu_variables! {
                Some(_) => Ok(()),
                None => Err("law must be 1 (SVM + L2-gain), 2 (PD), 3 (SVM + inverse dynamic compensation) or 4 (SVM + L2-gain with command filters)".into()),
            });
-    SVM_DICTIONARY = 44: boolean("svm_dictionary", "Support vectors: false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]")
+    SVM_DICTIONARY = 44: boolean("svm_dictionary", "Support vectors of laws 1 and 3 (law 4: law4_svm_dictionary): false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]")
         .parameter().bool_start(P.svm_dictionary)
         => field(m.controller.params.svm_dictionary);
     SVM_TERM_ALPHA = 60: real via feedthrough("svm_term_alpha", "SVM term Σα'·k of the heading channel", ALL_INPUTS)
@@ -190,6 +205,34 @@ fmi2::fmu_variables! {
     HEADING_WEIGHT = 76: real via gain("heading_weight", "Law 4: weight w > 0 of the heading term of the Lyapunov function (C10)")
         .start(P.heading_weight)
         => field(m.controller.params.heading_weight);
+    RUDDER_LIMIT_COMMANDED = 80: boolean via indication("rudder_limit_commanded",
+        "Indication: |rudder_command| >= command_limit (the command is clamped, or asks for the stop)", ALL_INPUTS)
+        => get(m.indications().rudder_limit_commanded);
+    RUDDER_LIMIT_REACHED = 81: boolean via indication("rudder_limit_reached",
+        "Indication: measured |rudder_angle| >= 0.999·command_limit", &[RUDDER_ANGLE])
+        => get(m.indications().rudder_limit_reached);
+    OFF_HEADING_ALARM = 82: boolean via indication("off_heading_alarm",
+        "Alarm: |heading_desired − heading| > off_heading_limit at every sample for at least off_heading_delay",
+        &[HEADING_DESIRED, HEADING])
+        => get(m.indications().off_heading_alarm);
+    OFF_HEADING_LIMIT = 83: real via gain("off_heading_limit", "Heading error beyond which the off-heading alarm counts, > 0")
+        .start(P.off_heading_limit).unit(units::RAD).positive()
+        => field(m.controller.params.off_heading_limit);
+    OFF_HEADING_DELAY = 84: real via gain("off_heading_delay", "Time the heading error must stay beyond off_heading_limit before the alarm")
+        .start(P.off_heading_delay).unit(units::S).min(0.0)
+        => field(m.controller.params.off_heading_delay);
+    LAW4_LAMBDA1 = 85: real via gain("law4_lambda1", "Law 4: λ1 of its yaw-rate stage, c2 = λ1·T + 1/(4μ1²) (C5)")
+        .start(P.law4_lambda1).unit(units::PER_S).min(0.0)
+        => field(m.controller.params.law4_lambda1);
+    LAW4_MU1 = 86: real via gain("law4_mu1", "Law 4: L2-gain attenuation level μ1 (C11), > 0")
+        .start(P.law4_mu1).positive()
+        => field(m.controller.params.law4_mu1);
+    LAW4_EPS1 = 87: real via gain("law4_eps1", "Law 4: learning rate ε1 of its tuning law (C12)")
+        .start(P.law4_eps1).unit(units::PER_S).min(0.0)
+        => field(m.controller.params.law4_eps1);
+    LAW4_SVM_DICTIONARY = 88: boolean("law4_svm_dictionary", "Law 4: support vectors, true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s], false = x(k−1), x(k−2) (eq. 48)")
+        .parameter().bool_start(P.law4_svm_dictionary)
+        => field(m.controller.params.law4_svm_dictionary);
 }
 
 /// CourseController as an FMU: the controller, its held inputs, and a cache of
@@ -197,6 +240,8 @@ fmi2::fmu_variables! {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CourseControllerFmu {
     controller: CourseController,
+    /// The off-heading alarm's timer, advanced with the controller in do_step.
+    alarms: AlarmState,
     inputs: ControllerInputs,
     #[serde(skip)]
     cache: Option<ControllerOutputs>,
@@ -205,6 +250,11 @@ pub struct CourseControllerFmu {
 impl CourseControllerFmu {
     fn outputs(&mut self) -> &ControllerOutputs {
         self.cache.get_or_insert_with(|| self.controller.outputs(&self.inputs))
+    }
+
+    fn indications(&mut self) -> Indications {
+        let rudder_command = self.outputs().rudder_command;
+        self.alarms.indications(&self.controller.params, &self.inputs, rudder_command)
     }
 }
 
@@ -222,6 +272,7 @@ impl Model for CourseControllerFmu {
     fn instantiate() -> Self {
         CourseControllerFmu {
             controller: CourseController::new(ControllerParams::default()),
+            alarms: AlarmState::default(),
             inputs: ControllerInputs::default(),
             cache: None,
         }
@@ -230,6 +281,7 @@ impl Model for CourseControllerFmu {
     fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
         self.controller.params.validate()?;
         self.controller = CourseController::new(self.controller.params.clone());
+        self.alarms = AlarmState::default();
         self.cache = None;
         Ok(())
     }
@@ -243,12 +295,15 @@ impl Model for CourseControllerFmu {
 
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         self.controller.step(&self.inputs, h)?;
+        // After the controller accepted the step (and so h and the inputs).
+        self.alarms.advance(&self.controller.params, &self.inputs, h);
         self.cache = None;
         Ok(())
     }
 
     fn validate_state(&self) -> Result<(), String> {
         self.controller.validate_state()?;
+        self.alarms.validate()?;
         let i = &self.inputs;
         for v in [i.heading_desired, i.yaw_rate_desired, i.yaw_accel_desired, i.heading, i.yaw_rate, i.rudder_angle] {
             if !v.is_finite() {

@@ -30,7 +30,9 @@ pub use closed_loop::{
     ClosedLoopScenario, DIVERGED_RUDDER_COMMAND, Metrics, MetricsAccumulator, Plant, Sample, simulate,
     simulate_collect, simulate_plant,
 };
-pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
+pub use controller::{
+    AlarmState, ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Indications, Law,
+};
 pub use mariner::{MarinerParams, MarinerShip};
 pub use nomoto::{NomotoParams, NomotoShip};
 pub use nomoto2::{Nomoto2Params, Nomoto2Ship};

@@ -14,8 +14,11 @@
 //! `command_filter`; this module holds what the laws share: the parameters,
 //! the SVM terms, the tuning law (33), the output clamp and V1 (19).
 
+mod alarms;
 mod command_filter;
 mod laws;
+
+pub use alarms::{AlarmState, Indications};
 
 use crate::units::deg;
 use crate::{clamp, finite, math, non_negative, positive};
@@ -122,6 +125,18 @@ pub struct ControllerParams {
     /// Law 4: weight w of the heading term in the Lyapunov function (C10); it
     /// scales the heading-error term of δ⁰ (C5). 1 is the paper's ½e².
     pub heading_weight: f64,
+    /// Law 4's own λ1 (its yaw-rate stage, c2 = λ1·T + 1/(4μ1²), C5); laws 1 and 3 use `lambda1`.
+    pub law4_lambda1: f64,
+    /// Law 4's own μ1 (C5, C11); laws 1 and 3 use `mu1`.
+    pub law4_mu1: f64,
+    /// Law 4's own learning rate ε1 (C12); laws 1 and 3 use `eps1`.
+    pub law4_eps1: f64,
+    /// Law 4's support vectors (the 5×5 dictionary when true); laws 1 and 3 use `svm_dictionary`.
+    pub law4_svm_dictionary: bool,
+    /// Heading error |ψ_d − ψ| beyond which the off-heading alarm counts (rad).
+    pub off_heading_limit: f64,
+    /// How long (s) the error must stay beyond `off_heading_limit` before the alarm.
+    pub off_heading_delay: f64,
 }
 
 /// Number of support vectors of the dictionary (5 × 5 grid).
@@ -175,6 +190,19 @@ impl ControllerParams {
         filter_omega: 10.0,
         filter_margin: 0.8,
         heading_weight: 0.35,
+        // Law 4's own gains: the settings of docs/law4.md for a ±35°, 2.3 °/s
+        // gear, so that `law = 4` alone is safe (the shared λ1 = 2, μ1 = 0.25
+        // ask for a bandwidth c2/T ≈ 2.4 rad/s no such gear can follow).
+        law4_lambda1: 0.3,
+        law4_mu1: 2.0,
+        law4_eps1: 3.0,
+        law4_svm_dictionary: true,
+        // Off-heading alarm: 5° for 30 s. Autopilots offer limits of a few
+        // degrees and a delay of tens of seconds (MSC.64(67) Annex 3 leaves
+        // both to the officer of the watch); 30 s keeps the paper scenario's
+        // initial 10° error (halved in about 7 s) from raising it.
+        off_heading_limit: deg(5.0),
+        off_heading_delay: 30.0,
     };
 
     /// Checks the parameters; the message names the offending parameter and value.
@@ -204,6 +232,11 @@ impl ControllerParams {
         positive("filter_omega", self.filter_omega)?;
         positive("filter_margin", self.filter_margin)?;
         positive("heading_weight", self.heading_weight)?;
+        non_negative("law4_lambda1", self.law4_lambda1)?;
+        positive("law4_mu1", self.law4_mu1)?;
+        non_negative("law4_eps1", self.law4_eps1)?;
+        positive("off_heading_limit", self.off_heading_limit)?;
+        non_negative("off_heading_delay", self.off_heading_delay)?;
         if self.filter_margin > 1.0 {
             return Err(format!("parameter filter_margin = {} must be <= 1", self.filter_margin));
         }
@@ -225,9 +258,19 @@ impl ControllerParams {
         )
     }
 
-    /// c2 = λ1·T + 1/(4μ1²), the ζ̄ gain of law 4 (eq. C5).
+    /// c2 = λ1·T + 1/(4μ1²), the ζ̄ gain of law 4 (eq. C5), with law 4's own λ1, μ1.
     fn c2(&self) -> f64 {
-        self.lambda1 * self.t + 1.0 / (4.0 * self.mu1 * self.mu1)
+        self.law4_lambda1 * self.t + 1.0 / (4.0 * self.law4_mu1 * self.law4_mu1)
+    }
+
+    /// The learning rate ε1 of the law in use (law 4 has its own).
+    fn learning_rate(&self) -> f64 {
+        if self.law == Law::SvmL2Filtered { self.law4_eps1 } else { self.eps1 }
+    }
+
+    /// Whether the law in use takes the 5×5 dictionary as support vectors (law 4 has its own switch).
+    pub fn uses_dictionary(&self) -> bool {
+        if self.law == Law::SvmL2Filtered { self.law4_svm_dictionary } else { self.svm_dictionary }
     }
 
     /// Internal step of law 4's filter for a sample of `ts`: at most 0.01 s and
@@ -400,7 +443,7 @@ impl CourseController {
     /// stays scalar: it is the hot path of every tuning run.
     fn svm_terms(&self, x: [f64; 2], kernel_at: [f64; 2]) -> (SvmTerms, [f64; 2]) {
         let p = &self.params;
-        if p.svm_dictionary {
+        if p.uses_dictionary() {
             if !self.svm_active() {
                 return (SvmTerms::default(), [0.0; 2]);
             }
@@ -548,6 +591,7 @@ impl CourseController {
     ) -> ([f64; N], [f64; N]) {
         let p = &self.params;
         let (mut h1, mut h2) = (*h1, *h2);
+        let eps1 = p.learning_rate();
         if self.svm_active() {
             // Law 4 learns from ζ̄, so that a saturated rudder winds up neither
             // the command nor the weights.
@@ -558,9 +602,9 @@ impl CourseController {
             let norm = math::sqrt(zeta * zeta + xi * xi); // ‖[ζ, ξ]‖, eq. (34)
             for i in 0..N {
                 // (33) H1' ← H1' + Ts(ε1·φ·ζ − ε2·|ζ|·H1').
-                h1[i] += ts * (p.eps1 * phi[i] * zeta - p.eps2 * zeta.abs() * h1[i]);
+                h1[i] += ts * (eps1 * phi[i] * zeta - p.eps2 * zeta.abs() * h1[i]);
                 // (33) H2' ← H2' + Ts(ε1·φ·ξ − ε2·‖[ζ, ξ]‖·H2').
-                h2[i] += ts * (p.eps1 * phi[i] * err2 - p.eps2 * norm * h2[i]);
+                h2[i] += ts * (eps1 * phi[i] * err2 - p.eps2 * norm * h2[i]);
             }
         }
         (h1, h2)
@@ -604,7 +648,7 @@ impl CourseController {
         let p = &self.params;
         // The tuning works on a copy of the weights in use (2, or 25 with the
         // dictionary), so that a refused step leaves the controller as it was.
-        let (h1, h2) = if p.svm_dictionary {
+        let (h1, h2) = if p.uses_dictionary() {
             let phi = self.dictionary_kernels(ev.kernel_at[0], ev.kernel_at[1]);
             let (h1, h2) = self.tuned(&ev, ts, &self.h1, &self.h2, &phi);
             (Weights::Dictionary(h1), Weights::Dictionary(h2))
@@ -857,7 +901,7 @@ mod tests {
     }
 
     fn law4() -> ControllerParams {
-        ControllerParams { law: Law::SvmL2Filtered, lambda1: 0.3, mu1: 2.0, ..Default::default() }
+        ControllerParams { law: Law::SvmL2Filtered, law4_svm_dictionary: false, law4_eps1: 0.1, ..Default::default() }
     }
 
     #[test]

@@ -1,0 +1,326 @@
+//! Law 4 at its start values against laws 1–3 at theirs (issue 16, items 1
+//! and 2): a Monte Carlo over model mismatch, with and without the steering
+//! gear, on the paper's harmonic reference and on course changes; and the
+//! steering-gear study of docs/steering-gear.md with law 4 added.
+//!
+//! Every controller is `ControllerParams { law, ..Default::default() }` with
+//! only its nominal K, T, α replaced by the mismatched ones: what a user gets
+//! who picks a law and leaves everything else alone.
+
+use std::fmt::Write as _;
+
+use models::units::DEG_TO_RAD;
+use models::{ClosedLoopScenario, ControllerParams, Law, ReferenceMode};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::{ANGLES, GEAR_LIMIT, GEAR_RATE, Mismatch};
+
+/// The controllers compared: (law, svm_enabled), all else at start values.
+pub const CONTENDERS: [(i32, bool); 5] = [(1, true), (2, true), (3, true), (4, true), (4, false)];
+
+/// A run converged when max |e| over its last [`TAIL_S`] seconds is below this (deg).
+pub const TAIL_LIMIT_DEG: f64 = 2.0;
+/// Length of the tail of a run that decides convergence (s).
+pub const TAIL_S: f64 = 50.0;
+/// Length of a course-change run (s).
+const TURN_S: f64 = 300.0;
+/// ψ(0) of the steering-gear study (deg), as in docs/steering-gear.md.
+pub const GEAR_STUDY_HEADINGS: [f64; 11] = [5.0, 7.5, 8.0, 9.5, 10.0, 12.0, 12.5, 15.0, 20.0, 25.0, 30.0];
+
+/// What the closed loop is asked to do.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Task {
+    /// The paper's harmonic ψ_d with its 1.5 °/s pulse, 150 s, started on the reference.
+    Harmonic,
+    /// A course change of this many degrees to starboard through HeadingReference
+    /// mode 3 (limits from the controller's nominal model and the gear), from rest, 300 s.
+    CourseChange(f64),
+}
+
+/// One scenario of the Monte Carlo: a mismatch case, a task, gear on or off.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// Index into the study's mismatch cases.
+    pub case: usize,
+    /// Task.
+    pub task: Task,
+    /// The ±35°, 2.3 °/s steering gear.
+    pub gear: bool,
+}
+
+/// One contender over every scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContenderRuns {
+    /// Law 1–4.
+    pub law: i32,
+    /// svm_enabled.
+    pub svm_enabled: bool,
+    /// Heading RMSE of each scenario (deg), in scenario order; infinite if a model refused a step.
+    pub rmse_deg: Vec<f64>,
+    /// max |e| over the last 50 s of each scenario (deg).
+    pub tail_deg: Vec<f64>,
+}
+
+impl ContenderRuns {
+    /// Whether scenario `i` converged.
+    pub fn converged(&self, i: usize) -> bool {
+        self.rmse_deg[i].is_finite() && self.tail_deg[i] < TAIL_LIMIT_DEG
+    }
+}
+
+/// The summary of one contender.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Law 1–4.
+    pub law: i32,
+    /// svm_enabled.
+    pub svm_enabled: bool,
+    /// Scenarios converged, of all.
+    pub converged: usize,
+    /// Median heading RMSE (deg) on the scenarios where laws 1–3 all converge.
+    pub median_common_deg: f64,
+    /// 90th percentile there (deg).
+    pub p90_common_deg: f64,
+    /// Median heading RMSE over all scenarios (deg).
+    pub median_all_deg: f64,
+    /// 90th percentile over all scenarios (deg).
+    pub p90_all_deg: f64,
+}
+
+/// One row of the steering-gear study.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GearStudyRow {
+    /// Law 1–4, at its start values.
+    pub law: i32,
+    /// ψ(0) (deg).
+    pub heading_start_deg: f64,
+    /// max |e| over 100–150 s (deg); infinite if a model refused a step.
+    pub tail_deg: f64,
+    /// tail_deg ≤ 1° (the study's "holds").
+    pub holds: bool,
+}
+
+/// Everything this study stores in EXPERIMENTS.json.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StartValueStudy {
+    /// The scenarios, in run order.
+    pub scenarios: Vec<Scenario>,
+    /// Each contender's runs.
+    pub runs: Vec<ContenderRuns>,
+    /// Scenarios on which laws 1–3 all converge.
+    pub common: usize,
+    /// Each contender's summary.
+    pub summary: Vec<Summary>,
+    /// The steering-gear study at start values.
+    pub steering_gear: Vec<GearStudyRow>,
+}
+
+/// The scenarios of `cases` mismatch cases: the harmonic reference and one
+/// course change (10, 30, 60, 90° in turn), each with and without the gear.
+pub fn scenarios(cases: usize) -> Vec<Scenario> {
+    let mut v = Vec::with_capacity(4 * cases);
+    for case in 0..cases {
+        for task in [Task::Harmonic, Task::CourseChange(ANGLES[case % ANGLES.len()])] {
+            for gear in [false, true] {
+                v.push(Scenario { case, task, gear });
+            }
+        }
+    }
+    v
+}
+
+/// The closed loop of one scenario for the contender (law, svm_enabled).
+pub fn scenario(law: i32, svm_enabled: bool, m: &Mismatch, sc: &Scenario) -> ClosedLoopScenario {
+    let mut s = ClosedLoopScenario::paper();
+    s.ship.c_r = m.c_r;
+    if sc.gear {
+        s.ship.rudder_limit_enabled = true;
+        s.ship.rudder_rate_limit_enabled = true;
+        (s.ship.rudder_limit, s.ship.rudder_rate_limit) = (GEAR_LIMIT, GEAR_RATE);
+    }
+    let mut c = ControllerParams { law: Law::from_i32(law).expect("law 1..=4"), svm_enabled, ..Default::default() };
+    (c.k, c.t, c.alpha) = (s.ship.k * m.k_factor, s.ship.t * m.t_factor, s.ship.alpha * m.alpha_factor);
+    s.heading_start = 0.0;
+    match sc.task {
+        Task::Harmonic => {
+            s.yaw_rate_start = s.reference.amplitude * 2.0 * std::f64::consts::PI / s.reference.period;
+        }
+        Task::CourseChange(angle_deg) => {
+            s.ship.disturbance_amplitude = 0.0;
+            s.heading_setpoint = angle_deg * DEG_TO_RAD;
+            let r = &mut s.reference;
+            r.mode = ReferenceMode::ShipLimited;
+            (r.ship_k, r.ship_t, r.ship_alpha) = (c.k, c.t, c.alpha);
+            (r.rudder_limit, r.rudder_rate_limit) = (GEAR_LIMIT, GEAR_RATE);
+            s.t_end = TURN_S;
+        }
+    }
+    s.controller = c;
+    s
+}
+
+/// Heading RMSE (deg) and max |e| over the last `tail_s` seconds (deg) of `s`; infinite if it diverged.
+fn rmse_and_tail(s: &ClosedLoopScenario, tail_s: f64) -> (f64, f64) {
+    let from = s.t_end - tail_s - 1e-9;
+    let mut tail: f64 = 0.0;
+    let res = models::simulate(s, |x| {
+        if x.time >= from {
+            tail = tail.max((x.heading_desired - x.heading).abs());
+        }
+    });
+    match res {
+        Ok(m) if m.heading_rmse.is_finite() => (m.heading_rmse / DEG_TO_RAD, tail / DEG_TO_RAD),
+        _ => (f64::INFINITY, f64::INFINITY),
+    }
+}
+
+/// Heading RMSE and tail error (deg) of one Monte Carlo run.
+pub fn run(law: i32, svm_enabled: bool, m: &Mismatch, sc: &Scenario) -> (f64, f64) {
+    rmse_and_tail(&scenario(law, svm_enabled, m, sc), TAIL_S)
+}
+
+fn quantile(values: impl Iterator<Item = f64>, q: f64) -> f64 {
+    let mut v: Vec<f64> = values.collect();
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+/// The summaries of `runs` (laws 1–3 must be among them) and the size of the common set.
+pub fn summarize(runs: &[ContenderRuns]) -> (usize, Vec<Summary>) {
+    let n = runs.first().map_or(0, |r| r.rmse_deg.len());
+    let paper: Vec<&ContenderRuns> = runs.iter().filter(|r| r.law <= 3).collect();
+    let common: Vec<usize> = (0..n).filter(|&i| paper.iter().all(|r| r.converged(i))).collect();
+    let summary = runs
+        .iter()
+        .map(|r| Summary {
+            law: r.law,
+            svm_enabled: r.svm_enabled,
+            converged: (0..n).filter(|&i| r.converged(i)).count(),
+            median_common_deg: quantile(common.iter().map(|&i| r.rmse_deg[i]), 0.5),
+            p90_common_deg: quantile(common.iter().map(|&i| r.rmse_deg[i]), 0.9),
+            median_all_deg: quantile(r.rmse_deg.iter().copied(), 0.5),
+            p90_all_deg: quantile(r.rmse_deg.iter().copied(), 0.9),
+        })
+        .collect();
+    (common.len(), summary)
+}
+
+/// The steering-gear study's run: the paper scenario with the gear, ψ(0) given, law at its start values.
+pub fn gear_study_run(law: i32, heading_start_deg: f64) -> GearStudyRow {
+    let mut s = ClosedLoopScenario::paper();
+    s.controller.law = Law::from_i32(law).expect("law 1..=4");
+    s.ship.rudder_limit_enabled = true;
+    s.ship.rudder_rate_limit_enabled = true;
+    s.heading_start = heading_start_deg * DEG_TO_RAD;
+    let (_, tail) = rmse_and_tail(&s, s.t_end - 100.0);
+    GearStudyRow { law, heading_start_deg, tail_deg: tail, holds: tail <= 1.0 }
+}
+
+/// Runs the study on the mismatch cases `cases` (in parallel).
+pub fn compute(cases: &[Mismatch]) -> StartValueStudy {
+    let scenarios = scenarios(cases.len());
+    let runs: Vec<ContenderRuns> = CONTENDERS
+        .iter()
+        .map(|&(law, svm)| {
+            let r: Vec<(f64, f64)> = scenarios.par_iter().map(|sc| run(law, svm, &cases[sc.case], sc)).collect();
+            ContenderRuns {
+                law,
+                svm_enabled: svm,
+                rmse_deg: r.iter().map(|x| x.0).collect(),
+                tail_deg: r.iter().map(|x| x.1).collect(),
+            }
+        })
+        .collect();
+    let (common, summary) = summarize(&runs);
+    let jobs: Vec<(i32, f64)> = (1..=4).flat_map(|l| GEAR_STUDY_HEADINGS.map(|h| (l, h))).collect();
+    let steering_gear = jobs.par_iter().map(|&(l, h)| gear_study_run(l, h)).collect();
+    StartValueStudy { scenarios, runs, common, summary, steering_gear }
+}
+
+fn contender_name(law: i32, svm_enabled: bool) -> String {
+    match (law, svm_enabled) {
+        (2, _) => "2 (PD)".into(),
+        (l, true) => format!("{l}"),
+        (l, false) => format!("{l}, svm_enabled = false"),
+    }
+}
+
+/// The report's section.
+pub fn report(o: &mut String, st: &StartValueStudy, seed: u64) {
+    let n = st.scenarios.len();
+    let cases = st.scenarios.iter().map(|s| s.case + 1).max().unwrap_or(0);
+    let _ = writeln!(o, "## Every law at its start values\n");
+    let _ = writeln!(
+        o,
+        "Each controller is the CourseController at its start values with only `law` set (and `svm_enabled` for \
+         the ablation); its nominal K, T, α are the ship's times the factors of the first {cases} Monte Carlo cases \
+         above (seed {seed}: uniform in [0.7, 1.3], c_r uniform in [−3, 0]). Each case runs four scenarios ({n} in \
+         all): the paper's harmonic reference (as above, started on it, with the 1.5 °/s pulse) and a course change \
+         of 10, 30, 60 or 90° (in turn) through HeadingReference mode 3 from rest (300 s, no pulse), each without \
+         and with the ±35°, 2.3 °/s gear. A run *converges* when max |e| over its last {TAIL_S} s is below \
+         {TAIL_LIMIT_DEG}°. Medians and p90 of the heading RMSE over the {} scenarios on which laws 1–3 all \
+         converge, and over all {n}.\n",
+        st.common
+    );
+    let _ = writeln!(
+        o,
+        "| law | converged (of {n}) | median [deg], laws 1–3 converge | p90 | median [deg], all | p90, all |"
+    );
+    let _ = writeln!(o, "|---|---|---|---|---|---|");
+    for s in &st.summary {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.4} | {:.4} | {:.4} | {:.4} |",
+            contender_name(s.law, s.svm_enabled),
+            s.converged,
+            s.median_common_deg,
+            s.p90_common_deg,
+            s.median_all_deg,
+            s.p90_all_deg
+        );
+    }
+    let find = |law, svm| st.summary.iter().find(|s| s.law == law && s.svm_enabled == svm);
+    if let (Some(on), Some(off)) = (find(4, true), find(4, false)) {
+        let best =
+            st.summary.iter().filter(|s| s.law <= 3).min_by(|a, b| a.median_common_deg.total_cmp(&b.median_common_deg));
+        if let Some(b) = best {
+            let _ = writeln!(
+                o,
+                "\nLaw 4 against the best paper law (law {}) where laws 1–3 converge: median {:.4}° vs {:.4}°, \
+                 p90 {:.4}° vs {:.4}°. Law 4 with its SVM off: median {:+.0} %, p90 {:+.0} % (all scenarios).\n",
+                b.law,
+                on.median_common_deg,
+                b.median_common_deg,
+                on.p90_common_deg,
+                b.p90_common_deg,
+                100.0 * (off.median_all_deg / on.median_all_deg - 1.0),
+                100.0 * (off.p90_all_deg / on.p90_all_deg - 1.0)
+            );
+        }
+    }
+    let _ = writeln!(
+        o,
+        "### The steering-gear study at start values\n\nThe paper scenario (harmonic reference, c_r = −2, pulse, \
+         150 s) with the ±35°, 2.3 °/s gear and ψ(0) varied, as in [docs/steering-gear.md](docs/steering-gear.md); \
+         max |e| over 100–150 s [deg], *holds* ≤ 1°.\n"
+    );
+    let _ = write!(o, "| law |");
+    for h in GEAR_STUDY_HEADINGS {
+        let _ = write!(o, " ψ(0) = {h}° |");
+    }
+    let _ = writeln!(o, "\n|---|{}", "---|".repeat(GEAR_STUDY_HEADINGS.len()));
+    for law in 1..=4 {
+        let _ = write!(o, "| {law} |");
+        for r in st.steering_gear.iter().filter(|r| r.law == law) {
+            let v = if r.tail_deg.is_finite() { format!("{:.2}", r.tail_deg) } else { "diverged".into() };
+            let _ = write!(o, " {}{} |", v, if r.holds { "" } else { " **fails**" });
+        }
+        let _ = writeln!(o);
+    }
+    let _ = writeln!(o);
+}
