@@ -72,7 +72,7 @@ enum LawArg {
     Pd,
     /// 3: SVM + inverse dynamic compensation.
     Idc,
-    /// 4: SVM + L2-gain with command filters (saturation-aware; set its gains, docs/law4.md).
+    /// 4: SVM + L2-gain with command filters (saturation-aware; safe at its start values, docs/law4.md).
     Filtered,
 }
 

@@ -129,12 +129,13 @@ fn the_law4_example_scenario_through_the_fmus_is_the_in_process_run() {
 
 #[test]
 fn law4_at_its_start_values_converges_everywhere_and_beats_the_paper_laws() {
-    use helmsman::experiment::start_values::{self, CONTENDERS, GEAR_STUDY_HEADINGS};
+    use helmsman::experiment::start_values::{self, CONTENDERS, GEAR_STUDY_HEADINGS, Group};
     let results = stored();
     let st = &results.start_values;
-    assert_eq!(st.scenarios, start_values::scenarios(results.mismatches.len()), "the scenario list changed");
-    // Recompute every 20th case (its four scenarios) for every contender.
-    for (i, sc) in st.scenarios.iter().enumerate().filter(|(_, sc)| sc.case % 20 == 0) {
+    let scenarios = start_values::scenarios(st.cases);
+    assert!(st.runs.iter().all(|r| r.rmse_deg.len() == scenarios.len() && r.tail_deg.len() == scenarios.len()));
+    // Recompute every 20th case (its scenarios) for every contender.
+    for (i, sc) in scenarios.iter().enumerate().filter(|(_, sc)| sc.case % 20 == 0) {
         for (&(law, svm), runs) in CONTENDERS.iter().zip(&st.runs) {
             assert_eq!((runs.law, runs.svm_enabled), (law, svm));
             let (rmse, tail) = start_values::run(law, svm, &results.mismatches[sc.case], sc);
@@ -143,26 +144,36 @@ fn law4_at_its_start_values_converges_everywhere_and_beats_the_paper_laws() {
             close(tail, runs.tail_deg[i], &format!("{what} tail"));
         }
     }
-    let (common, summary) = start_values::summarize(&st.runs);
-    assert_eq!((common, &summary), (st.common, &st.summary), "the summary is not that of the stored runs");
-    let get = |law, svm| summary.iter().find(|s| s.law == law && s.svm_enabled == svm).expect("a row");
-    let (on, off) = (get(4, true), get(4, false));
-    let best_median = summary.iter().filter(|s| s.law <= 3).map(|s| s.median_common_deg).fold(f64::MAX, f64::min);
-    let best_p90 = summary.iter().filter(|s| s.law <= 3).map(|s| s.p90_common_deg).fold(f64::MAX, f64::min);
-    let cut = off.median_all_deg / on.median_all_deg - 1.0;
-    println!(
-        "law 4 at start values: converged {}/{}; median {:.4}° (best paper law {best_median:.4}°), p90 {:.4}° \
-         ({best_p90:.4}°) on {common} scenarios; SVM off +{:.0} % median",
-        on.converged,
-        st.scenarios.len(),
-        on.median_common_deg,
-        on.p90_common_deg,
-        100.0 * cut
-    );
-    assert_eq!(on.converged, st.scenarios.len(), "law 4 must converge on every scenario");
-    assert!(common > st.scenarios.len() / 2, "the comparison needs the paper laws to converge somewhere");
-    assert!(on.median_common_deg <= best_median && on.p90_common_deg <= best_p90);
-    assert!(cut >= 0.30, "the SVM must earn its place: off is only {:.0} % worse", 100.0 * cut);
+    let summary = start_values::summarize(&scenarios, &st.runs);
+    assert_eq!(summary, st.summary, "the summary is not that of the stored runs");
+    for group in Group::ALL {
+        let rows: Vec<_> = summary.iter().filter(|s| s.group == group).collect();
+        let get = |law, svm| rows.iter().find(|s| s.law == law && s.svm_enabled == svm).expect("a row");
+        let (on, off) = (get(4, true), get(4, false));
+        let paper = rows.iter().filter(|s| s.law <= 3);
+        let best_median = paper.clone().map(|s| s.median_common_deg).fold(f64::MAX, f64::min);
+        let best_p90 = paper.map(|s| s.p90_common_deg).fold(f64::MAX, f64::min);
+        let cut = off.median_all_deg / on.median_all_deg - 1.0;
+        println!(
+            "{group:?}: law 4 converged {}/{}; median {:.4}° (best paper law {best_median:.4}°), p90 {:.4}° \
+             ({best_p90:.4}°) on {} common; SVM off {:+.0} % median",
+            on.converged,
+            on.total,
+            on.median_common_deg,
+            on.p90_common_deg,
+            on.common,
+            100.0 * cut
+        );
+        assert_eq!(on.converged, on.total, "law 4 must converge on every scenario ({group:?})");
+        assert!(on.common > on.total / 2, "the comparison needs the paper laws to converge ({group:?})");
+        // Accuracy where the RMSE measures tracking under mismatch; from
+        // ψ(0) = 10° it is mostly the initial transient (reported, not claimed).
+        if group.measures_tracking() {
+            assert!(on.median_common_deg <= best_median, "{group:?} median");
+            assert!(on.p90_common_deg <= best_p90, "{group:?} p90");
+            assert!(cut >= 0.30, "the SVM must earn its place ({group:?}): off is only {:.0} % worse", 100.0 * cut);
+        }
+    }
     // The steering-gear study: law 4 holds at every ψ(0); the paper laws fail where the table says.
     for h in GEAR_STUDY_HEADINGS {
         let new = start_values::gear_study_run(4, h);

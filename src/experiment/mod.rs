@@ -491,7 +491,11 @@ pub fn compute(opts: &ExperimentOptions, mut progress: impl FnMut(&str)) -> Resu
         .map(|&(law, svm)| mc_row(law, svm, cases.par_iter().map(|m| mc_run(law, svm, m)).collect()))
         .collect();
 
-    progress(&format!("start values: {} scenarios x {} controllers", 4 * cases.len(), start_values::CONTENDERS.len()));
+    progress(&format!(
+        "start values: {} scenarios x {} controllers",
+        start_values::PER_CASE * cases.len(),
+        start_values::CONTENDERS.len()
+    ));
     let start_values = start_values::compute(&cases);
 
     progress("landscapes and PSO");

@@ -34,6 +34,8 @@ pub const GEAR_STUDY_HEADINGS: [f64; 11] = [5.0, 7.5, 8.0, 9.5, 10.0, 12.0, 12.5
 pub enum Task {
     /// The paper's harmonic ψ_d with its 1.5 °/s pulse, 150 s, started on the reference.
     Harmonic,
+    /// The paper scenario itself: the same, started at ψ(0) = 10°, r(0) = 0.
+    PaperStart,
     /// A course change of this many degrees to starboard through HeadingReference
     /// mode 3 (limits from the controller's nominal model and the gear), from rest, 300 s.
     CourseChange(f64),
@@ -70,22 +72,71 @@ impl ContenderRuns {
     }
 }
 
-/// The summary of one contender.
+/// The scenarios a summary row covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Group {
+    /// Harmonic started on the reference and course changes: the RMSE measures tracking under mismatch.
+    Tracking,
+    /// [`Task::Harmonic`]: tracking under mismatch.
+    Harmonic,
+    /// [`Task::PaperStart`]: the RMSE is mostly the initial 10° transient.
+    PaperStart,
+    /// [`Task::CourseChange`].
+    CourseChange,
+}
+
+impl Group {
+    /// In table order.
+    pub const ALL: [Group; 4] = [Group::Tracking, Group::Harmonic, Group::CourseChange, Group::PaperStart];
+
+    /// Whether the group's RMSE measures tracking (not an initial transient).
+    pub fn measures_tracking(self) -> bool {
+        self != Group::PaperStart
+    }
+
+    /// Whether the group holds a scenario of `task`.
+    pub fn holds(self, task: &Task) -> bool {
+        match self {
+            Group::Tracking => *task != Task::PaperStart,
+            Group::Harmonic => *task == Task::Harmonic,
+            Group::PaperStart => *task == Task::PaperStart,
+            Group::CourseChange => matches!(task, Task::CourseChange(_)),
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            Group::Tracking => "tracking (harmonic started on it + course change)",
+            Group::Harmonic => "harmonic, started on it",
+            Group::PaperStart => "harmonic, ψ(0) = 10°",
+            Group::CourseChange => "course change",
+        }
+    }
+}
+
+/// The summary of one contender on one group of scenarios.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// Which scenarios.
+    pub group: Group,
+    /// Scenarios in the group.
+    pub total: usize,
+    /// Of them, those on which laws 1–3 all converge.
+    pub common: usize,
     /// Law 1–4.
     pub law: i32,
     /// svm_enabled.
     pub svm_enabled: bool,
-    /// Scenarios converged, of all.
+    /// Scenarios of the group converged.
     pub converged: usize,
-    /// Median heading RMSE (deg) on the scenarios where laws 1–3 all converge.
+    /// Median heading RMSE (deg) on the group's scenarios where laws 1–3 all converge.
     pub median_common_deg: f64,
     /// 90th percentile there (deg).
     pub p90_common_deg: f64,
-    /// Median heading RMSE over all scenarios (deg).
+    /// Median heading RMSE over all the group's scenarios (deg).
     pub median_all_deg: f64,
-    /// 90th percentile over all scenarios (deg).
+    /// 90th percentile over all the group's scenarios (deg).
     pub p90_all_deg: f64,
 }
 
@@ -105,24 +156,26 @@ pub struct GearStudyRow {
 /// Everything this study stores in EXPERIMENTS.json.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StartValueStudy {
-    /// The scenarios, in run order.
-    pub scenarios: Vec<Scenario>,
+    /// Mismatch cases used (the first of the Monte Carlo's); the scenarios are [`scenarios`] of it.
+    pub cases: usize,
     /// Each contender's runs.
     pub runs: Vec<ContenderRuns>,
-    /// Scenarios on which laws 1–3 all converge.
-    pub common: usize,
-    /// Each contender's summary.
+    /// Each group's summary of each contender.
     pub summary: Vec<Summary>,
     /// The steering-gear study at start values.
     pub steering_gear: Vec<GearStudyRow>,
 }
 
-/// The scenarios of `cases` mismatch cases: the harmonic reference and one
-/// course change (10, 30, 60, 90° in turn), each with and without the gear.
+/// Scenarios per mismatch case.
+pub const PER_CASE: usize = 6;
+
+/// The scenarios of `cases` mismatch cases: the harmonic reference started
+/// on it and from the paper's ψ(0) = 10°, and one course change (10, 30, 60,
+/// 90° in turn), each without and with the gear.
 pub fn scenarios(cases: usize) -> Vec<Scenario> {
-    let mut v = Vec::with_capacity(4 * cases);
+    let mut v = Vec::with_capacity(PER_CASE * cases);
     for case in 0..cases {
-        for task in [Task::Harmonic, Task::CourseChange(ANGLES[case % ANGLES.len()])] {
+        for task in [Task::Harmonic, Task::PaperStart, Task::CourseChange(ANGLES[case % ANGLES.len()])] {
             for gear in [false, true] {
                 v.push(Scenario { case, task, gear });
             }
@@ -147,6 +200,7 @@ pub fn scenario(law: i32, svm_enabled: bool, m: &Mismatch, sc: &Scenario) -> Clo
         Task::Harmonic => {
             s.yaw_rate_start = s.reference.amplitude * 2.0 * std::f64::consts::PI / s.reference.period;
         }
+        Task::PaperStart => s.heading_start = ClosedLoopScenario::paper().heading_start,
         Task::CourseChange(angle_deg) => {
             s.ship.disturbance_amplitude = 0.0;
             s.heading_setpoint = angle_deg * DEG_TO_RAD;
@@ -190,24 +244,27 @@ fn quantile(values: impl Iterator<Item = f64>, q: f64) -> f64 {
     v[((v.len() - 1) as f64 * q).round() as usize]
 }
 
-/// The summaries of `runs` (laws 1–3 must be among them) and the size of the common set.
-pub fn summarize(runs: &[ContenderRuns]) -> (usize, Vec<Summary>) {
-    let n = runs.first().map_or(0, |r| r.rmse_deg.len());
+/// The summaries of `runs` over `scenarios` (laws 1–3 must be among the runs), group by group.
+pub fn summarize(scenarios: &[Scenario], runs: &[ContenderRuns]) -> Vec<Summary> {
     let paper: Vec<&ContenderRuns> = runs.iter().filter(|r| r.law <= 3).collect();
-    let common: Vec<usize> = (0..n).filter(|&i| paper.iter().all(|r| r.converged(i))).collect();
-    let summary = runs
-        .iter()
-        .map(|r| Summary {
+    let mut out = Vec::new();
+    for group in Group::ALL {
+        let members: Vec<usize> = (0..scenarios.len()).filter(|&i| group.holds(&scenarios[i].task)).collect();
+        let common: Vec<usize> = members.iter().copied().filter(|&i| paper.iter().all(|r| r.converged(i))).collect();
+        out.extend(runs.iter().map(|r| Summary {
+            group,
+            total: members.len(),
+            common: common.len(),
             law: r.law,
             svm_enabled: r.svm_enabled,
-            converged: (0..n).filter(|&i| r.converged(i)).count(),
+            converged: members.iter().filter(|&&i| r.converged(i)).count(),
             median_common_deg: quantile(common.iter().map(|&i| r.rmse_deg[i]), 0.5),
             p90_common_deg: quantile(common.iter().map(|&i| r.rmse_deg[i]), 0.9),
-            median_all_deg: quantile(r.rmse_deg.iter().copied(), 0.5),
-            p90_all_deg: quantile(r.rmse_deg.iter().copied(), 0.9),
-        })
-        .collect();
-    (common.len(), summary)
+            median_all_deg: quantile(members.iter().map(|&i| r.rmse_deg[i]), 0.5),
+            p90_all_deg: quantile(members.iter().map(|&i| r.rmse_deg[i]), 0.9),
+        }));
+    }
+    out
 }
 
 /// The steering-gear study's run: the paper scenario with the gear, ψ(0) given, law at its start values.
@@ -236,10 +293,10 @@ pub fn compute(cases: &[Mismatch]) -> StartValueStudy {
             }
         })
         .collect();
-    let (common, summary) = summarize(&runs);
+    let summary = summarize(&scenarios, &runs);
     let jobs: Vec<(i32, f64)> = (1..=4).flat_map(|l| GEAR_STUDY_HEADINGS.map(|h| (l, h))).collect();
     let steering_gear = jobs.par_iter().map(|&(l, h)| gear_study_run(l, h)).collect();
-    StartValueStudy { scenarios, runs, common, summary, steering_gear }
+    StartValueStudy { cases: cases.len(), runs, summary, steering_gear }
 }
 
 fn contender_name(law: i32, svm_enabled: bool) -> String {
@@ -252,30 +309,34 @@ fn contender_name(law: i32, svm_enabled: bool) -> String {
 
 /// The report's section.
 pub fn report(o: &mut String, st: &StartValueStudy, seed: u64) {
-    let n = st.scenarios.len();
-    let cases = st.scenarios.iter().map(|s| s.case + 1).max().unwrap_or(0);
+    let cases = st.cases;
+    let n = PER_CASE * cases;
     let _ = writeln!(o, "## Every law at its start values\n");
     let _ = writeln!(
         o,
         "Each controller is the CourseController at its start values with only `law` set (and `svm_enabled` for \
          the ablation); its nominal K, T, α are the ship's times the factors of the first {cases} Monte Carlo cases \
-         above (seed {seed}: uniform in [0.7, 1.3], c_r uniform in [−3, 0]). Each case runs four scenarios ({n} in \
-         all): the paper's harmonic reference (as above, started on it, with the 1.5 °/s pulse) and a course change \
-         of 10, 30, 60 or 90° (in turn) through HeadingReference mode 3 from rest (300 s, no pulse), each without \
-         and with the ±35°, 2.3 °/s gear. A run *converges* when max |e| over its last {TAIL_S} s is below \
-         {TAIL_LIMIT_DEG}°. Medians and p90 of the heading RMSE over the {} scenarios on which laws 1–3 all \
-         converge, and over all {n}.\n",
-        st.common
+         above (seed {seed}: uniform in [0.7, 1.3], c_r uniform in [−3, 0]). Each case runs six scenarios ({n} in \
+         all): the paper's harmonic reference with its 1.5 °/s pulse, started on it (as above) and from the paper's \
+         ψ(0) = 10° (the RMSE then includes the initial transient), and a course change of 10, 30, 60 or 90° (in \
+         turn) through HeadingReference mode 3 from rest (300 s, no pulse), each without and with the ±35°, \
+         2.3 °/s gear. A run *converges* when max |e| over its last {TAIL_S} s is below \
+         {TAIL_LIMIT_DEG}°. Medians and p90 of the heading RMSE over the scenarios of each group on which laws 1–3 \
+         all converge (*common*), and over all of the group's. From ψ(0) = 10° the RMSE is mostly that of the \
+         initial transient, not of tracking under mismatch: that group shows which laws survive it.\n"
     );
     let _ = writeln!(
         o,
-        "| law | converged (of {n}) | median [deg], laws 1–3 converge | p90 | median [deg], all | p90, all |"
+        "| scenarios | law | converged | median [deg], common | p90, common | median [deg], all | p90, all |"
     );
-    let _ = writeln!(o, "|---|---|---|---|---|---|");
+    let _ = writeln!(o, "|---|---|---|---|---|---|---|");
     for s in &st.summary {
         let _ = writeln!(
             o,
-            "| {} | {} | {:.4} | {:.4} | {:.4} | {:.4} |",
+            "| {} ({} common of {}) | {} | {} | {:.4} | {:.4} | {:.4} | {:.4} |",
+            s.group.label(),
+            s.common,
+            s.total,
             contender_name(s.law, s.svm_enabled),
             s.converged,
             s.median_common_deg,
@@ -284,25 +345,34 @@ pub fn report(o: &mut String, st: &StartValueStudy, seed: u64) {
             s.p90_all_deg
         );
     }
-    let find = |law, svm| st.summary.iter().find(|s| s.law == law && s.svm_enabled == svm);
-    if let (Some(on), Some(off)) = (find(4, true), find(4, false)) {
-        let best =
-            st.summary.iter().filter(|s| s.law <= 3).min_by(|a, b| a.median_common_deg.total_cmp(&b.median_common_deg));
-        if let Some(b) = best {
+    let _ = writeln!(o);
+    for group in Group::ALL {
+        let rows: Vec<&Summary> = st.summary.iter().filter(|s| s.group == group).collect();
+        let paper = rows.iter().filter(|s| s.law <= 3);
+        let best_median = paper.clone().min_by(|a, b| a.median_common_deg.total_cmp(&b.median_common_deg));
+        let best_p90 = paper.min_by(|a, b| a.p90_common_deg.total_cmp(&b.p90_common_deg));
+        let on = rows.iter().find(|s| s.law == 4 && s.svm_enabled);
+        let off = rows.iter().find(|s| s.law == 4 && !s.svm_enabled);
+        if let (Some(bm), Some(bp), Some(on), Some(off)) = (best_median, best_p90, on, off) {
             let _ = writeln!(
                 o,
-                "\nLaw 4 against the best paper law (law {}) where laws 1–3 converge: median {:.4}° vs {:.4}°, \
-                 p90 {:.4}° vs {:.4}°. Law 4 with its SVM off: median {:+.0} %, p90 {:+.0} % (all scenarios).\n",
-                b.law,
+                "- {}: law 4 converges on {} of {}; where laws 1–3 converge its median is {:.4}° against the best \
+                 paper law's {:.4}° (law {}), its p90 {:.4}° against {:.4}° (law {}); switching its SVM off changes \
+                 its median over all by {:+.0} %.",
+                group.label(),
+                on.converged,
+                on.total,
                 on.median_common_deg,
-                b.median_common_deg,
+                bm.median_common_deg,
+                bm.law,
                 on.p90_common_deg,
-                b.p90_common_deg,
-                100.0 * (off.median_all_deg / on.median_all_deg - 1.0),
-                100.0 * (off.p90_all_deg / on.p90_all_deg - 1.0)
+                bp.p90_common_deg,
+                bp.law,
+                100.0 * (off.median_all_deg / on.median_all_deg - 1.0)
             );
         }
     }
+    let _ = writeln!(o);
     let _ = writeln!(
         o,
         "### The steering-gear study at start values\n\nThe paper scenario (harmonic reference, c_r = −2, pulse, \
