@@ -118,7 +118,7 @@ fn the_alarm_timer_advances_only_in_do_step_and_lives_in_the_fmu_state() {
     let h = 0.25;
     // Setting and reading inputs without stepping never starts the timer.
     for _ in 0..10 {
-        assert_eq!(sample(&mut c, off, 0.0, 0.0, 0.0).1[2], false);
+        assert!(!sample(&mut c, off, 0.0, 0.0, 0.0).1[2]);
     }
     for k in 0..4 {
         c.do_step(k as f64 * h, h, true).unwrap();
