@@ -844,7 +844,7 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_refused_by_name() {
-        let cases: [Mutation; 9] = [
+        let cases: [Mutation; 13] = [
             ("sigma", |p| p.sigma = 0.0),
             ("K", |p| p.k = 0.0),
             ("T", |p| p.t = -1.0),
@@ -854,6 +854,10 @@ mod tests {
             ("eps2", |p| p.eps2 = f64::NAN),
             ("command_limit", |p| p.command_limit = 0.0),
             ("lambda", |p| p.lambda = f64::INFINITY),
+            ("law4_mu1", |p| p.law4_mu1 = 0.0),
+            ("law4_eps1", |p| p.law4_eps1 = -1.0),
+            ("off_heading_limit", |p| p.off_heading_limit = 0.0),
+            ("off_heading_delay", |p| p.off_heading_delay = -1.0),
         ];
         for (name, f) in cases {
             let mut p = ControllerParams::default();
@@ -898,6 +902,26 @@ mod tests {
         assert!(c.validate_state().is_ok());
         c.h2[1] = f64::NAN;
         assert!(c.validate_state().unwrap_err().contains("beta2"));
+    }
+
+    #[test]
+    fn law4_at_its_start_values_survives_the_mismatch_that_broke_it() {
+        // Issue 16: `law = 4` alone on the paper scenario, the controller's
+        // K, T, α off by −30 %, +30 %, +30 %: the shared λ1 = 2, μ1 = 0.25
+        // lost the reference (RMSE ≈ 33°); law 4's own gains hold it.
+        use crate::closed_loop::{ClosedLoopScenario, simulate};
+        let rmse = |c: ControllerParams| {
+            let mut s = ClosedLoopScenario::paper();
+            s.controller = ControllerParams { k: s.ship.k * 0.7, t: s.ship.t * 1.3, alpha: s.ship.alpha * 1.3, ..c };
+            simulate(&s, |_| {}).map_or(f64::INFINITY, |m| m.heading_rmse.to_degrees())
+        };
+        let start = ControllerParams { law: Law::SvmL2Filtered, ..Default::default() };
+        let shared = ControllerParams { law4_lambda1: 2.0, law4_mu1: 0.25, ..start.clone() };
+        let pd = ControllerParams { law: Law::Pd, ..Default::default() };
+        let (ok, bad, pd) = (rmse(start), rmse(shared), rmse(pd));
+        println!("heading RMSE: law 4 at start values {ok:.3}°, with the shared λ1, μ1 {bad:.3}°, PD {pd:.3}°");
+        assert!(bad > 20.0, "the failure this guards against no longer shows");
+        assert!(ok < 1.1 * pd, "law 4 at its start values: {ok}° against PD's {pd}°");
     }
 
     fn law4() -> ControllerParams {
