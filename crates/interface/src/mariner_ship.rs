@@ -6,7 +6,7 @@
 use fmi2::{DefaultExperiment, Model, ModelInfo, units};
 use models::mariner::{EAST, HEADING, NORTH, RUDDER_HYDRO, SURGE_PERTURBATION, SWAY, YAW_RATE};
 use models::units::DEG_TO_RAD;
-use models::{MarinerParams, MarinerShip};
+use models::{MarinerParams, MarinerShip, WaveParams, Waves};
 use serde::{Deserialize, Serialize};
 
 /// The source's values (`mariner.md` §1): U0 = 7.7175 m/s, 40°, 5 °/s, RK4 at 0.05 s.
@@ -20,19 +20,29 @@ const P: MarinerParams = MarinerParams {
 /// What the speed outputs depend on at initialization.
 const SPEED_KNOWNS: &[u32] = &[U0, SURGE_PERTURBATION_START, SWAY_SPEED_START];
 const COURSE_KNOWNS: &[u32] = &[U0, SURGE_PERTURBATION_START, SWAY_SPEED_START, HEADING_START];
+/// Waves off, typical values ready to switch on (as NomotoShip's).
+const W: WaveParams = WaveParams::OFF;
+/// What the measured heading and yaw rate depend on at initialization.
+const HEADING_KNOWNS: &[u32] =
+    &[HEADING_START, WAVE_ENABLED, WAVE_PEAK_FREQUENCY, WAVE_DAMPING, WAVE_INTENSITY, WAVE_SEED, HEADING_NOISE];
+const YAW_RATE_KNOWNS: &[u32] =
+    &[YAW_RATE_START, WAVE_ENABLED, WAVE_PEAK_FREQUENCY, WAVE_DAMPING, WAVE_INTENSITY, WAVE_SEED];
 
 fmi2::fmu_variables! {
-    static VARIABLES for MarinerShipFmu, |m, v|;
+    static VARIABLES for MarinerShipFmu, |m, v|,
+        // Parameters are fixed, so this runs before initialization only: the
+        // seaway's start state follows its parameters (see NomotoShip).
+        on_parameter_set(m.waves = Waves::new(m.waves.params.clone(), 0.0));
     TIME = 0: time;
     RUDDER_COMMAND = 1: real("rudder_command", "Commanded rudder angle δ_c, helm sign: > 0 turns to starboard (held over a step; clamped to ±rudder_limit)")
         .input().unit(units::RAD).start(0.0)
         => field(m.rudder_command);
-    HEADING_OUT = 3: real("heading", "Heading ψ, clockwise from North, unwrapped").output().unit(units::RAD)
-        .initially_depends_on(&[HEADING_START])
-        => get(m.ship.heading());
-    YAW_RATE_OUT = 4: real("yaw_rate", "Yaw rate r = ψ' (> 0: bow swings to starboard)").output().unit(units::RAD_PER_S)
-        .initially_depends_on(&[YAW_RATE_START])
-        => get(m.ship.yaw_rate());
+    HEADING_OUT = 3: real("heading", "Measured heading: ψ clockwise from North, unwrapped, plus the wave yaw ψ_w and sensor noise when enabled")
+        .output().unit(units::RAD).initially_depends_on(HEADING_KNOWNS)
+        => get(m.waves.measured_heading(m.ship.heading()));
+    YAW_RATE_OUT = 4: real("yaw_rate", "Measured yaw rate: r = ψ' (> 0: bow swings to starboard), plus ψ̇_w when the waves are on")
+        .output().unit(units::RAD_PER_S).initially_depends_on(YAW_RATE_KNOWNS)
+        => get(m.waves.measured_yaw_rate(m.ship.yaw_rate()));
     RUDDER_ANGLE = 5: real("rudder_angle", "Actual rudder angle δ, helm sign (the same sign as rudder_command)")
         .output().unit(units::RAD).initially_depends_on(&[RUDDER_ANGLE_START])
         => get(m.ship.rudder_angle());
@@ -84,6 +94,29 @@ fmi2::fmu_variables! {
     INTERNAL_STEP = 30: real("internal_step", "Largest internal RK4 step; any communication step is cut into equal sub-steps")
         .parameter().unit(units::S).start(P.internal_step).range(0.0, 1.0).positive()
         => field(m.ship.params.internal_step);
+    WAVE_ENABLED = 40: boolean("wave_enabled", "Add the first-order wave yaw ψ_w (K_w·s/(s² + 2λω₀s + ω₀²) on white noise) to heading and yaw_rate")
+        .parameter().bool_start(W.enabled)
+        => field(m.waves.params.enabled);
+    WAVE_PEAK_FREQUENCY = 41: real("wave_peak_frequency", "Peak frequency ω₀ of the wave spectrum, > 0")
+        .parameter().unit(units::PER_S).start(W.peak_frequency).positive()
+        => field(m.waves.params.peak_frequency);
+    WAVE_DAMPING = 42: real("wave_damping", "Relative damping λ of the wave-response filter, > 0")
+        .parameter().start(W.damping).positive()
+        => field(m.waves.params.damping);
+    WAVE_INTENSITY = 43: real("wave_intensity", "White-noise intensity K_w·σ in rad·s^-1/2 (ψ_w RMS = K_w·σ/√(4λω₀)), ≥ 0")
+        .parameter().start(W.intensity).min(0.0)
+        => field(m.waves.params.intensity);
+    WAVE_SEED = 44: integer("wave_seed", "Seed of the wave and sensor noise (same seed, same sea)")
+        .parameter().int_start(W.seed, 0, i32::MAX)
+        => field(m.waves.params.seed);
+    HEADING_NOISE = 45: real("heading_noise", "Standard deviation σ_v of the heading sensor's noise (0: none), ≥ 0")
+        .parameter().unit(units::RAD).start(W.heading_noise).min(0.0)
+        => field(m.waves.params.heading_noise);
+    HEADING_LOW_FREQUENCY = 46: real("heading_low_frequency", "Low-frequency heading ψ of the manoeuvring model (without waves and noise)")
+        .output().unit(units::RAD).initially_depends_on(&[HEADING_START])
+        => get(m.ship.heading());
+    WAVE_HEADING = 47: real("wave_heading", "Wave-frequency yaw ψ_w now (0 when the waves are off)").unit(units::RAD)
+        => get(m.waves.wave_heading());
     YAW_ACCEL = 6: real("yaw_accel", "Yaw acceleration r' at the current state and input").unit(units::RAD_PER_S2)
         => get(m.ship.derivatives(m.rudder_command).0[YAW_RATE]);
 }
@@ -130,6 +163,7 @@ pub struct MarinerShipFmu {
     ship: MarinerShip,
     starts: Starts,
     rudder_command: f64,
+    waves: Waves,
 }
 
 impl Model for MarinerShipFmu {
@@ -153,10 +187,15 @@ impl Model for MarinerShipFmu {
             north: 0.0,
             east: 0.0,
         };
-        MarinerShipFmu { ship: MarinerShip::new(P, starts.state()), starts, rudder_command: 0.0 }
+        MarinerShipFmu {
+            ship: MarinerShip::new(P, starts.state()),
+            starts,
+            rudder_command: 0.0,
+            waves: Waves::new(W, 0.0),
+        }
     }
 
-    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
         let ship = MarinerShip::new(self.ship.params.clone(), self.starts.state());
         ship.params.validate()?;
         let name = |vr| Self::INFO.name_of(vr);
@@ -178,6 +217,8 @@ impl Model for MarinerShipFmu {
             ));
         }
         ship.validate_state()?;
+        self.waves.params.validate()?;
+        self.waves = Waves::new(self.waves.params.clone(), start_time);
         self.ship = ship;
         Ok(())
     }
@@ -186,14 +227,20 @@ impl Model for MarinerShipFmu {
         self.ship.check_step(h)
     }
 
-    fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
-        self.ship.step(h, self.rudder_command)
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        // The seaway first, on a copy: a refused step changes nothing.
+        let mut waves = self.waves.clone();
+        waves.advance_to(t + h)?;
+        self.ship.step(h, self.rudder_command)?;
+        self.waves = waves;
+        Ok(())
     }
 
     fn validate_state(&self) -> Result<(), String> {
         // The layer checks the parameters and inputs of a restored state as
-        // their setters do; what is left is the ship's state.
-        self.ship.validate_state()
+        // their setters do; what is left is the ship's and the seaway's state.
+        self.ship.validate_state()?;
+        self.waves.validate_state()
     }
 }
 

@@ -4,15 +4,26 @@
 use crate::nonzero;
 use fmi2::{DefaultExperiment, Model, ModelInfo, units};
 use models::units::DEG_TO_RAD;
-use models::{NomotoParams, NomotoShip};
+use models::{NomotoParams, NomotoShip, WaveParams, Waves};
 use serde::{Deserialize, Serialize};
 
 /// The paper scenario's start values, so a master with no settings reproduces it.
 const P: NomotoParams = NomotoParams::PAPER;
 const HEADING_START_VALUE: f64 = 10.0 * DEG_TO_RAD;
+/// Waves off, typical values ready to switch on.
+const W: WaveParams = WaveParams::OFF;
+/// What the measured heading depends on at initialization.
+const HEADING_KNOWNS: &[u32] =
+    &[HEADING_START, WAVE_ENABLED, WAVE_PEAK_FREQUENCY, WAVE_DAMPING, WAVE_INTENSITY, WAVE_SEED, HEADING_NOISE];
+const YAW_RATE_KNOWNS: &[u32] =
+    &[YAW_RATE_START, WAVE_ENABLED, WAVE_PEAK_FREQUENCY, WAVE_DAMPING, WAVE_INTENSITY, WAVE_SEED];
 
 fmi2::fmu_variables! {
-    static VARIABLES for NomotoShipFmu, |m, v|;
+    static VARIABLES for NomotoShipFmu, |m, v|,
+        // Parameters are fixed, so this runs before initialization only: the
+        // seaway's start state follows its parameters, so that the measured
+        // outputs read in initialization mode are the ones after it.
+        on_parameter_set(m.waves = Waves::new(m.waves.params.clone(), m.time));
     TIME = 0: time;
     RUDDER_COMMAND = 1: real("rudder_command", "Commanded rudder angle δ_c (held over a step)")
         .input().unit(units::RAD).start(0.0)
@@ -20,11 +31,12 @@ fmi2::fmu_variables! {
     YAW_DISTURBANCE = 2: real("yaw_disturbance", "External yaw disturbance w, added to the built-in pulse")
         .input().unit(units::RAD_PER_S).start(0.0)
         => field(m.yaw_disturbance);
-    HEADING = 3: real("heading", "Heading ψ").output().unit(units::RAD).initially_depends_on(&[HEADING_START])
-        => get(m.ship.heading);
-    YAW_RATE = 4: real("yaw_rate", "Yaw rate r = ψ'").output().unit(units::RAD_PER_S)
-        .initially_depends_on(&[YAW_RATE_START])
-        => get(m.ship.yaw_rate);
+    HEADING = 3: real("heading", "Measured heading: ψ, plus the wave yaw ψ_w and sensor noise when enabled")
+        .output().unit(units::RAD).initially_depends_on(HEADING_KNOWNS)
+        => get(m.waves.measured_heading(m.ship.heading));
+    YAW_RATE = 4: real("yaw_rate", "Measured yaw rate: r = ψ', plus the wave yaw rate ψ̇_w when enabled")
+        .output().unit(units::RAD_PER_S).initially_depends_on(YAW_RATE_KNOWNS)
+        => get(m.waves.measured_yaw_rate(m.ship.yaw_rate));
     RUDDER_ANGLE = 5: real("rudder_angle", "Rudder angle δ").output().unit(units::RAD)
         .initially_depends_on(&[RUDDER_ANGLE_START])
         => get(m.ship.rudder_angle);
@@ -81,6 +93,29 @@ fmi2::fmu_variables! {
     RUDDER_RATE_LIMIT_ENABLED = 27: boolean("rudder_rate_limit_enabled", "Limit the rudder rate to ±rudder_rate_limit")
         .parameter().bool_start(P.rudder_rate_limit_enabled)
         => field(m.ship.params.rudder_rate_limit_enabled);
+    WAVE_ENABLED = 40: boolean("wave_enabled", "Add the first-order wave yaw ψ_w (K_w·s/(s² + 2λω₀s + ω₀²) on white noise) to heading and yaw_rate")
+        .parameter().bool_start(W.enabled)
+        => field(m.waves.params.enabled);
+    WAVE_PEAK_FREQUENCY = 41: real("wave_peak_frequency", "Peak frequency ω₀ of the wave spectrum, > 0")
+        .parameter().unit(units::PER_S).start(W.peak_frequency).positive()
+        => field(m.waves.params.peak_frequency);
+    WAVE_DAMPING = 42: real("wave_damping", "Relative damping λ of the wave-response filter, > 0")
+        .parameter().start(W.damping).positive()
+        => field(m.waves.params.damping);
+    WAVE_INTENSITY = 43: real("wave_intensity", "White-noise intensity K_w·σ in rad·s^-1/2 (ψ_w RMS = K_w·σ/√(4λω₀)), ≥ 0")
+        .parameter().start(W.intensity).min(0.0)
+        => field(m.waves.params.intensity);
+    WAVE_SEED = 44: integer("wave_seed", "Seed of the wave and sensor noise (same seed, same sea)")
+        .parameter().int_start(W.seed, 0, i32::MAX)
+        => field(m.waves.params.seed);
+    HEADING_NOISE = 45: real("heading_noise", "Standard deviation σ_v of the heading sensor's noise (0: none), ≥ 0")
+        .parameter().unit(units::RAD).start(W.heading_noise).min(0.0)
+        => field(m.waves.params.heading_noise);
+    HEADING_LOW_FREQUENCY = 46: real("heading_low_frequency", "Low-frequency heading ψ of the manoeuvring model (without waves and noise)")
+        .output().unit(units::RAD).initially_depends_on(&[HEADING_START])
+        => get(m.ship.heading);
+    WAVE_HEADING = 47: real("wave_heading", "Wave-frequency yaw ψ_w now (0 when the waves are off)").unit(units::RAD)
+        => get(m.waves.wave_heading());
     YAW_ACCEL = 6: real("yaw_accel", "Yaw acceleration r' at the current time and inputs").unit(units::RAD_PER_S2)
         => get(m.ship.derivatives(m.time, m.ship.state(), m.rudder_command, m.yaw_disturbance)[1]);
     TOTAL_DISTURBANCE = 7: real("total_disturbance", "Disturbance w acting now: input plus pulse")
@@ -98,6 +133,7 @@ pub struct NomotoShipFmu {
     rudder_command: f64,
     yaw_disturbance: f64,
     time: f64,
+    waves: Waves,
 }
 
 impl Model for NomotoShipFmu {
@@ -120,6 +156,7 @@ impl Model for NomotoShipFmu {
             rudder_command: 0.0,
             yaw_disturbance: 0.0,
             time: 0.0,
+            waves: Waves::new(W, 0.0),
         }
     }
 
@@ -139,6 +176,8 @@ impl Model for NomotoShipFmu {
             ));
         }
         ship.validate_state()?;
+        self.waves.params.validate()?;
+        self.waves = Waves::new(self.waves.params.clone(), start_time);
         self.ship = ship;
         self.time = start_time;
         Ok(())
@@ -149,7 +188,11 @@ impl Model for NomotoShipFmu {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        // The seaway first, on a copy: a refused step changes nothing.
+        let mut waves = self.waves.clone();
+        waves.advance_to(t + h)?;
         self.ship.step(t, h, self.rudder_command, self.yaw_disturbance)?;
+        self.waves = waves;
         self.time = t + h;
         Ok(())
     }
@@ -158,6 +201,7 @@ impl Model for NomotoShipFmu {
         // The layer checks the parameters and inputs of a restored state as
         // their setters do; what is left is the state and the clock.
         self.ship.validate_state()?;
+        self.waves.validate_state()?;
         if !self.time.is_finite() {
             return Err(format!("time = {} is not finite", self.time));
         }

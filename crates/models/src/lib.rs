@@ -25,15 +25,17 @@ pub mod nomoto;
 pub mod nomoto2;
 pub mod reference;
 pub mod units;
+pub mod waves;
 
 pub use closed_loop::{
     ClosedLoopScenario, DIVERGED_RUDDER_COMMAND, Metrics, MetricsAccumulator, Plant, Sample, simulate,
     simulate_collect, simulate_plant,
 };
-pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law};
+pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Law, WaveFilterParams};
 pub use mariner::{MarinerParams, MarinerShip};
 pub use nomoto::{NomotoParams, NomotoShip};
 pub use nomoto2::{Nomoto2Params, Nomoto2Ship};
+pub use waves::{InSeaway, WaveParams, Waves};
 pub use reference::{FilterLimits, HeadingReference, ReferenceMode, ReferenceParams};
 
 /// Number N of communication steps of `step` from `start` to `stop`, with

@@ -33,6 +33,12 @@ pub fn exp(x: f64) -> f64 {
     libm::exp(x)
 }
 
+/// ln x.
+#[inline]
+pub fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+
 /// ln(1 + x), accurate near x = 0.
 #[inline]
 pub fn ln_1p(x: f64) -> f64 {

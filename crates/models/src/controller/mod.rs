@@ -16,12 +16,14 @@
 
 mod command_filter;
 mod laws;
+pub mod wave_filter;
 
 use crate::units::deg;
 use crate::{clamp, finite, math, non_negative, positive};
 use command_filter::Bounded;
 use laws::{Command, Errors, SvmTerms};
 use serde::{Deserialize, Serialize};
+pub use wave_filter::WaveFilterParams;
 
 /// Control law selector (an Integer in the FMU interface).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -122,6 +124,9 @@ pub struct ControllerParams {
     /// Law 4: weight w of the heading term in the Lyapunov function (C10); it
     /// scales the heading-error term of δ⁰ (C5). 1 is the paper's ½e².
     pub heading_weight: f64,
+    /// The wave filter: the law acts on estimated low-frequency heading and
+    /// yaw rate when it is enabled ([`wave_filter`]).
+    pub wave_filter: WaveFilterParams,
 }
 
 /// Number of support vectors of the dictionary (5 × 5 grid).
@@ -175,6 +180,7 @@ impl ControllerParams {
         filter_omega: 10.0,
         filter_margin: 0.8,
         heading_weight: 0.35,
+        wave_filter: WaveFilterParams::OFF,
     };
 
     /// Checks the parameters; the message names the offending parameter and value.
@@ -207,6 +213,7 @@ impl ControllerParams {
         if self.filter_margin > 1.0 {
             return Err(format!("parameter filter_margin = {} must be <= 1", self.filter_margin));
         }
+        self.wave_filter.validate()?;
         if self.alpha < 0.0 && self.law == Law::SvmL2Filtered {
             return Err(format!("parameter alpha = {} must be >= 0 for law 4", self.alpha));
         }
@@ -316,6 +323,8 @@ pub struct CourseController {
     pub filter: [f64; 4],
     /// Law 4: compensating signals [χ1, χ2] (rad, rad/s).
     pub chi: [f64; 2],
+    /// Wave filter: observer state [ξ̂₁, ξ̂₂, ψ̂, r̂, b̂] for the next sample.
+    pub wave_filter: wave_filter::State,
 }
 
 /// The tuned weights of one channel: the paper's two or the dictionary's 25.
@@ -375,7 +384,14 @@ impl CourseController {
             started: false,
             filter: [0.0; 4],
             chi: [0.0; 2],
+            wave_filter: [0.0; 5],
         }
+    }
+
+    /// The wave filter's state at the sample of `inp`: [ξ̂₁, ξ̂₂, ψ̂, r̂, b̂]
+    /// (started from `inp` at the first sample).
+    pub fn wave_estimate(&self, inp: &ControllerInputs) -> wave_filter::State {
+        if self.started { self.wave_filter } else { wave_filter::start(&self.params, inp) }
     }
 
     /// Whether the SVM terms and their tuning are active for the chosen law.
@@ -422,6 +438,14 @@ impl CourseController {
 
     /// The law's evaluation at the inputs of t_k: one function per law.
     fn evaluate(&self, inp: &ControllerInputs) -> Evaluation {
+        // With the wave filter the law acts on the estimated low-frequency motion.
+        let estimated;
+        let inp = if self.params.wave_filter.enabled {
+            estimated = wave_filter::estimated(inp, &self.wave_estimate(inp));
+            &estimated
+        } else {
+            inp
+        };
         let law = self.params.law;
         match law {
             Law::SvmL2 => self.evaluate_paper_law(inp, laws::svm_l2),
@@ -618,8 +642,14 @@ impl CourseController {
         } else {
             (ev.filter, ev.chi)
         };
-        let all_finite =
-            [h1.values(), h2.values(), history.as_flattened(), &filter, &chi].iter().all(|xs| finite_all(xs));
+        let wave = if p.wave_filter.enabled {
+            wave_filter::advance(p, &self.wave_estimate(inp), inp, ts)
+        } else {
+            self.wave_filter
+        };
+        let all_finite = [h1.values(), h2.values(), history.as_flattened(), &filter, &chi, &wave]
+            .iter()
+            .all(|xs| finite_all(xs));
         if !all_finite {
             return Err(format!(
                 "controller state became non-finite (alpha' = {:?}, beta' = {:?}, x = {:?})",
@@ -634,6 +664,7 @@ impl CourseController {
         self.history = history;
         self.filter = filter;
         self.chi = chi;
+        self.wave_filter = wave;
         self.started = true;
         Ok(())
     }
@@ -662,6 +693,9 @@ impl CourseController {
             if !v.is_finite() {
                 return Err(format!("state {name} = {v} is not finite"));
             }
+        }
+        if !finite_all(&self.wave_filter) {
+            return Err(format!("wave filter state {:?} is not finite", self.wave_filter));
         }
         Ok(())
     }

@@ -1,0 +1,224 @@
+//! Wave filter: a nonlinear passive observer in the style of Fossen & Strand
+//! (1999) that estimates the low-frequency heading ψ̂ and yaw rate r̂ from the
+//! measured heading y = ψ + ψ_w (+ noise), so that the autopilot does not
+//! answer the ship's first-order wave motion with rudder (MSC.64(67) Annex 3:
+//! "prevent unnecessary rudder activity caused by the normal yaw motion of
+//! the ship in a seaway").
+//!
+//! T. I. Fossen and J. P. Strand, "Passive nonlinear observer design for
+//! ships using Lyapunov methods: full-scale experiments with a supply
+//! vessel", Automatica 35(1):3–16, 1999; the heading-only form of Fossen,
+//! *Handbook of Marine Craft Hydrodynamics and Motion Control* (2011), §11.4:
+//!
+//! ```text
+//! ỹ    = y − ψ̂ − ξ̂₂
+//! ξ̂₁'  = ξ̂₂ + k₁·ỹ                       k₁ = −2(ζ_n − λ)·ω_c/ω₀
+//! ξ̂₂'  = −ω₀²·ξ̂₁ − 2λω₀·ξ̂₂ + k₂·ỹ       k₂ = 2ω₀·(ζ_n − λ)
+//! ψ̂'   = r̂ + l₁·ỹ
+//! r̂'   = (K·δ − r̂ − α·r̂³ − b̂)/T + l₂·ỹ
+//! b̂'   = −l₃·ỹ
+//! ```
+//!
+//! The wave model (ω₀, λ) is the ship FMUs' (`wave_peak_frequency`,
+//! `wave_damping`); with ζ_n > λ the wave part acts as a notch at ω₀. The
+//! low-frequency part is the controller's own nominal Nomoto model (K, T, α)
+//! with a bias b̂ (in the units of T·r', like the ships' disturbance) that
+//! absorbs slowly varying model error. Its gains put the three poles of the
+//! linearised heading/rate/bias error at −ω_o (l₁ = 3ω_o − 1/T,
+//! l₂ = 3ω_o² − l₁/T, l₃ = ω_o³·T), and the notch's ω_c is l₁. The
+//! observer is integrated over each sample with y and the measured rudder
+//! angle δ held (RK4, sub-steps ≤ 0.01 s); the law sees the estimate at the
+//! sample, from the measurements up to the previous one.
+
+use super::{ControllerInputs, ControllerParams};
+use crate::{math, positive, substep_count};
+use serde::{Deserialize, Serialize};
+
+/// Longest internal step of the observer (s).
+const MAX_STEP: f64 = 0.01;
+
+/// Parameters of the wave filter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WaveFilterParams {
+    /// Whether the law acts on the estimates ψ̂, r̂ instead of the measured heading and yaw rate.
+    pub enabled: bool,
+    /// Peak frequency ω₀ of the observer's wave model (rad/s).
+    pub peak_frequency: f64,
+    /// Relative damping λ of the observer's wave model (-).
+    pub damping: f64,
+    /// Relative damping ζ_n of the notch, > λ (-).
+    pub notch_damping: f64,
+    /// Bandwidth ω_o of the low-frequency estimate (rad/s), below ω₀.
+    pub bandwidth: f64,
+}
+
+impl WaveFilterParams {
+    /// Off; tuned for the ships' typical seaway (ω₀ = 0.8 rad/s, λ = 0.1):
+    /// ζ_n = 1, ω_o = 0.2 rad/s (a quarter of ω₀).
+    pub const OFF: WaveFilterParams =
+        WaveFilterParams { enabled: false, peak_frequency: 0.8, damping: 0.1, notch_damping: 1.0, bandwidth: 0.2 };
+
+    /// Checks the parameters; the message names the offending one.
+    pub fn validate(&self) -> Result<(), String> {
+        positive("wave_filter_peak_frequency", self.peak_frequency)?;
+        positive("wave_filter_damping", self.damping)?;
+        positive("wave_filter_notch_damping", self.notch_damping)?;
+        positive("wave_filter_bandwidth", self.bandwidth)?;
+        if self.notch_damping <= self.damping {
+            return Err(format!(
+                "parameter wave_filter_notch_damping = {} must be > wave_filter_damping = {} (else there is no notch)",
+                self.notch_damping, self.damping
+            ));
+        }
+        if self.bandwidth >= self.peak_frequency {
+            return Err(format!(
+                "parameter wave_filter_bandwidth = {} must be below wave_filter_peak_frequency = {} (the estimate must not follow the waves)",
+                self.bandwidth, self.peak_frequency
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Default for WaveFilterParams {
+    /// [`WaveFilterParams::OFF`].
+    fn default() -> Self {
+        Self::OFF
+    }
+}
+
+/// Observer state [ξ̂₁, ξ̂₂, ψ̂, r̂, b̂].
+pub type State = [f64; 5];
+
+/// The state at the first sample: ψ̂ = y, r̂ = the measured rate, no wave,
+/// and the bias that puts the nominal model at rest (r̂' = 0).
+pub(super) fn start(p: &ControllerParams, inp: &ControllerInputs) -> State {
+    let r = inp.yaw_rate;
+    [0.0, 0.0, inp.heading, r, p.k * inp.rudder_angle - r - p.alpha * r * r * r]
+}
+
+/// `inp` with the heading and yaw rate replaced by the estimates of `x`.
+pub(super) fn estimated(inp: &ControllerInputs, x: &State) -> ControllerInputs {
+    ControllerInputs { heading: x[2], yaw_rate: x[3], ..inp.clone() }
+}
+
+fn rhs(p: &ControllerParams, x: &State, y: f64, delta: f64) -> State {
+    let f = &p.wave_filter;
+    let (w0, lam) = (f.peak_frequency, f.damping);
+    let a = 1.0 / p.t;
+    let l1 = 3.0 * f.bandwidth - a;
+    let l2 = 3.0 * f.bandwidth * f.bandwidth - l1 * a;
+    let l3 = math::powi(f.bandwidth, 3) * p.t;
+    let k1 = -2.0 * (f.notch_damping - lam) * l1 / w0;
+    let k2 = 2.0 * w0 * (f.notch_damping - lam);
+    let [x1, x2, psi, r, b] = *x;
+    let innovation = y - psi - x2;
+    [
+        x2 + k1 * innovation,
+        -w0 * w0 * x1 - 2.0 * lam * w0 * x2 + k2 * innovation,
+        r + l1 * innovation,
+        (p.k * delta - r - p.alpha * r * r * r - b) * a + l2 * innovation,
+        -l3 * innovation,
+    ]
+}
+
+/// The observer over one sample `ts` with the measured heading and rudder
+/// angle of `inp` held, by RK4 in equal sub-steps ≤ 0.01 s.
+pub(super) fn advance(p: &ControllerParams, x: &State, inp: &ControllerInputs, ts: f64) -> State {
+    let n = substep_count(ts, MAX_STEP);
+    let h = ts / n as f64;
+    let (y, delta) = (inp.heading, inp.rudder_angle);
+    let axpy = |x: &State, s: f64, k: &State| -> State { std::array::from_fn(|i| x[i] + s * k[i]) };
+    let mut x = *x;
+    for _ in 0..n {
+        let k1 = rhs(p, &x, y, delta);
+        let k2 = rhs(p, &axpy(&x, 0.5 * h, &k1), y, delta);
+        let k3 = rhs(p, &axpy(&x, 0.5 * h, &k2), y, delta);
+        let k4 = rhs(p, &axpy(&x, h, &k3), y, delta);
+        x = std::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> ControllerParams {
+        ControllerParams { wave_filter: WaveFilterParams { enabled: true, ..WaveFilterParams::OFF }, ..Default::default() }
+    }
+
+    /// Runs the observer on y(t) with δ = 0 and returns (t, ψ̂, r̂) samples.
+    fn run(p: &ControllerParams, y: impl Fn(f64) -> f64, t_end: f64) -> Vec<(f64, f64, f64)> {
+        let ts = 0.01;
+        let inp = |t: f64| ControllerInputs { heading: y(t), ..Default::default() };
+        let mut x = start(p, &inp(0.0));
+        let n = (t_end / ts).round() as usize;
+        let mut out = Vec::with_capacity(n);
+        for k in 0..n {
+            let t = k as f64 * ts;
+            out.push((t, x[2], x[3]));
+            x = advance(p, &x, &inp(t), ts);
+        }
+        out
+    }
+
+    #[test]
+    fn the_notch_removes_the_wave_frequency_and_passes_the_low_frequency() {
+        let p = params();
+        let w0 = p.wave_filter.peak_frequency;
+        // A slow heading change plus a 2° oscillation at ω₀, with δ = 0: the
+        // model knows nothing of the turn, the bias must take it up.
+        let slow = |t: f64| 0.2 * (1.0 - (-t / 60.0).exp());
+        let wave = |t: f64| 2.0_f64.to_radians() * (w0 * t).sin();
+        let out = run(&p, |t| slow(t) + wave(t), 600.0);
+        let tail: Vec<_> = out.iter().filter(|s| s.0 > 300.0).collect();
+        let err = tail.iter().map(|s| (s.1 - slow(s.0)).abs()).fold(0.0, f64::max);
+        let rate = tail.iter().map(|s| s.2.abs()).fold(0.0, f64::max);
+        println!("after 300 s: |ψ̂ − ψ_LF| ≤ {:.4}°, |r̂| ≤ {:.4}°/s", err.to_degrees(), rate.to_degrees());
+        // Of the 2° wave at most 10 % reaches ψ̂, of its 1.6 °/s rate at most 5 %.
+        assert!(err < 0.2_f64.to_radians(), "heading estimate error {err}");
+        assert!(rate < 0.08_f64.to_radians(), "rate estimate {rate}");
+        // Control case: the low-frequency estimate does follow a slow heading.
+        let without = run(&p, slow, 600.0);
+        let last = without.last().unwrap();
+        assert!((last.1 - slow(last.0)).abs() < 1e-3);
+    }
+
+    #[test]
+    fn the_error_decays_from_a_wrong_start() {
+        let p = params();
+        // y = 0.3 rad constant, observer started at 0.
+        let mut x = [0.0; 5];
+        let inp = ControllerInputs { heading: 0.3, ..Default::default() };
+        for _ in 0..20_000 {
+            x = advance(&p, &x, &inp, 0.01);
+        }
+        assert!((x[2] - 0.3).abs() < 1e-4 && x[3].abs() < 1e-5 && x[1].abs() < 1e-4, "{x:?}");
+    }
+
+    #[test]
+    fn sample_time_only_changes_the_integration() {
+        let p = params();
+        let inp = ControllerInputs { heading: 0.1, rudder_angle: 0.05, ..Default::default() };
+        let x0 = start(&p, &ControllerInputs::default());
+        let one = advance(&p, &x0, &inp, 0.1);
+        let mut ten = x0;
+        for _ in 0..10 {
+            ten = advance(&p, &ten, &inp, 0.01);
+        }
+        assert!((0..5).all(|i| (one[i] - ten[i]).abs() < 1e-15), "{one:?} vs {ten:?}");
+    }
+
+    #[test]
+    fn parameters_without_a_notch_are_refused() {
+        let ok = WaveFilterParams::OFF;
+        assert!(ok.validate().is_ok());
+        let bad = WaveFilterParams { notch_damping: 0.05, ..ok.clone() };
+        assert!(bad.validate().unwrap_err().contains("wave_filter_notch_damping"));
+        let bad = WaveFilterParams { bandwidth: 1.0, ..ok.clone() };
+        assert!(bad.validate().unwrap_err().contains("wave_filter_bandwidth"));
+        let bad = WaveFilterParams { peak_frequency: f64::NAN, ..ok };
+        assert!(bad.validate().unwrap_err().contains("wave_filter_peak_frequency"));
+    }
+}
