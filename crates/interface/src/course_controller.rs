@@ -51,7 +51,15 @@ const FEEDTHROUGH_AND_PARAMETERS: &[u32] = &[
     FILTER_OMEGA,
     FILTER_MARGIN,
     HEADING_WEIGHT,
+    WAVE_FILTER_ENABLED,
+    WAVE_FILTER_PEAK_FREQUENCY,
+    WAVE_FILTER_DAMPING,
+    WAVE_FILTER_NOTCH_DAMPING,
+    WAVE_FILTER_BANDWIDTH,
 ];
+/// What the wave filter's estimates depend on: the first sample starts the
+/// observer at the measurements.
+const MEASUREMENTS: &[u32] = &[HEADING, YAW_RATE, RUDDER_ANGLE];
 
 const fn input(name: &'static str, vr: u32, description: &'static str, unit: fmi2::Unit) -> V {
     V::real(name, vr, description).input().unit(unit).start(0.0)
@@ -190,6 +198,33 @@ fmi2::fmu_variables! {
     HEADING_WEIGHT = 76: real via gain("heading_weight", "Law 4: weight w > 0 of the heading term of the Lyapunov function (C10)")
         .start(P.heading_weight)
         => field(m.controller.params.heading_weight);
+    WAVE_FILTER_ENABLED = 90: boolean("wave_filter_enabled", "Wave filter: the law acts on the estimated low-frequency heading and yaw rate (passive observer, Fossen & Strand 1999) instead of the measured ones")
+        .parameter().bool_start(P.wave_filter.enabled)
+        => field(m.controller.params.wave_filter.enabled);
+    WAVE_FILTER_PEAK_FREQUENCY = 91: real("wave_filter_peak_frequency", "Wave filter: peak frequency ω₀ of its wave model (the notch), > wave_filter_bandwidth")
+        .parameter().unit(units::PER_S).start(P.wave_filter.peak_frequency).positive()
+        => field(m.controller.params.wave_filter.peak_frequency);
+    WAVE_FILTER_DAMPING = 92: real("wave_filter_damping", "Wave filter: relative damping λ of its wave model, > 0")
+        .parameter().start(P.wave_filter.damping).positive()
+        => field(m.controller.params.wave_filter.damping);
+    WAVE_FILTER_NOTCH_DAMPING = 93: real("wave_filter_notch_damping", "Wave filter: relative damping ζ_n of the notch, > wave_filter_damping")
+        .parameter().start(P.wave_filter.notch_damping).positive()
+        => field(m.controller.params.wave_filter.notch_damping);
+    WAVE_FILTER_BANDWIDTH = 94: real("wave_filter_bandwidth", "Wave filter: bandwidth ω_o of the low-frequency estimate (triple pole of the heading, rate and bias errors), < wave_filter_peak_frequency")
+        .parameter().unit(units::PER_S).start(P.wave_filter.bandwidth).positive()
+        => field(m.controller.params.wave_filter.bandwidth);
+    HEADING_ESTIMATE = 95: real via feedthrough("heading_estimate", "Wave filter: estimated low-frequency heading ψ̂ the law acts on (the measured heading when the filter is off)", MEASUREMENTS)
+        .unit(units::RAD)
+        => get(m.estimate()[2]);
+    YAW_RATE_ESTIMATE = 96: real via feedthrough("yaw_rate_estimate", "Wave filter: estimated low-frequency yaw rate r̂ the law acts on (the measured yaw rate when off)", MEASUREMENTS)
+        .unit(units::RAD_PER_S)
+        => get(m.estimate()[3]);
+    WAVE_HEADING_ESTIMATE = 97: real via feedthrough("wave_heading_estimate", "Wave filter: estimated wave-frequency yaw ψ̂_w (0 when off)", MEASUREMENTS)
+        .unit(units::RAD)
+        => get(m.estimate()[1]);
+    YAW_BIAS_ESTIMATE = 98: real via feedthrough("yaw_bias_estimate", "Wave filter: estimated bias b̂ of T·r' + r + α·r³ + b = K·δ (model error, slow disturbances; 0 when off)", MEASUREMENTS)
+        .unit(units::RAD_PER_S)
+        => get(m.estimate()[4]);
 }
 
 /// CourseController as an FMU: the controller, its held inputs, and a cache of
@@ -205,6 +240,16 @@ pub struct CourseControllerFmu {
 impl CourseControllerFmu {
     fn outputs(&mut self) -> &ControllerOutputs {
         self.cache.get_or_insert_with(|| self.controller.outputs(&self.inputs))
+    }
+
+    /// The wave filter's [ξ̂₁, ξ̂₂, ψ̂, r̂, b̂] at this sample; the measurements
+    /// (no wave, no bias) when it is off.
+    fn estimate(&self) -> [f64; 5] {
+        if self.controller.params.wave_filter.enabled {
+            self.controller.wave_estimate(&self.inputs)
+        } else {
+            [0.0, 0.0, self.inputs.heading, self.inputs.yaw_rate, 0.0]
+        }
     }
 }
 

@@ -1,14 +1,25 @@
 //! `HeadingReference`: ψ_d with consistent r_d and a_d (SPEC §3), harmonic
 //! (the paper scenario) or a setpoint through a rate- and acceleration-limited
-//! third-order reference filter.
+//! third-order reference filter, or a turn at a preset rate of turn or
+//! turning radius.
 
 use fmi2::{DefaultExperiment, Model, ModelInfo, units};
 use models::{HeadingReference, ReferenceMode, ReferenceParams};
 use serde::{Deserialize, Serialize};
 
 const P: ReferenceParams = ReferenceParams::PAPER;
-const ALL_PARAMETERS: &[u32] =
-    &[MODE, MAX_YAW_RATE, MAX_YAW_ACCEL, SHIP_K, SHIP_T, SHIP_ALPHA, RUDDER_LIMIT, RUDDER_RATE_LIMIT, RUDDER_MARGIN];
+const ALL_PARAMETERS: &[u32] = &[
+    MODE,
+    MAX_YAW_RATE,
+    MAX_YAW_ACCEL,
+    SHIP_K,
+    SHIP_T,
+    SHIP_ALPHA,
+    RUDDER_LIMIT,
+    RUDDER_RATE_LIMIT,
+    RUDDER_MARGIN,
+    RATE_OF_TURN,
+];
 const START_KNOWNS: &[u32] = &[MODE, AMPLITUDE, PERIOD, OFFSET, HEADING_START];
 
 fmi2::fmu_variables! {
@@ -52,13 +63,13 @@ fmi2::fmu_variables! {
     HEADING_START = 18: real("heading_start", "Mode 2: initial ψ_d").parameter().unit(units::RAD)
         .start(P.heading_start)
         => field(m.reference.params.heading_start);
-    MODE = 10: integer("mode", "1 = harmonic (paper scenario), 2 = setpoint through the reference filter, 3 = as 2 with limits from the ship and steering gear")
-        .parameter().int_start(P.mode.as_i32(), 1, 3)
+    MODE = 10: integer("mode", "1 = harmonic (paper scenario), 2 = setpoint through the reference filter, 3 = as 2 with limits from the ship and steering gear, 4 = turn to the setpoint at the preset rate_of_turn, 5 = turn at the preset turn_radius (rate = speed/turn_radius)")
+        .parameter().int_start(P.mode.as_i32(), 1, 5)
         => get(m.reference.params.mode.as_i32()),
            set(if let Some(mode) = ReferenceMode::from_i32(v) { m.reference.params.mode = mode }),
            check(match ReferenceMode::from_i32(v) {
                Some(_) => Ok(()),
-               None => Err("mode must be 1 (harmonic), 2 (setpoint through the reference filter) or 3 (setpoint, limits from the ship)".into()),
+               None => Err("mode must be 1 (harmonic), 2 (setpoint through the reference filter), 3 (setpoint, limits from the ship), 4 (turn at the preset rate of turn) or 5 (turn at the preset radius)".into()),
            });
     SHIP_K = 20: real("ship_K", "Mode 3: the ship's rudder gain K (only |K| matters), ≠ 0").parameter()
         .unit(units::PER_S).start(P.ship_k)
@@ -88,6 +99,18 @@ fmi2::fmu_variables! {
     LIMIT_YAW_JERK = 32: real("limit_yaw_jerk", "Jerk limit j_max in force (mode 3: eq. R3; else 1e300, none)")
         .calculated_parameter().initially_depends_on(ALL_PARAMETERS)
         => get(m.reference.limits.max_yaw_jerk.min(1e300));
+    SPEED = 40: real("speed", "Mode 5: the ship's speed U over ground, e.g. MarinerShip's speed output (rate of turn U/turn_radius)")
+        .input().unit(units::M_PER_S).start(0.0).min(0.0)
+        => field(m.speed);
+    RATE_OF_TURN = 41: real("rate_of_turn", "Mode 4: preset rate of turn of a course change, > 0").parameter()
+        .unit(units::RAD_PER_S).start(P.rate_of_turn).positive()
+        => field(m.reference.params.rate_of_turn);
+    TURN_RADIUS = 42: real("turn_radius", "Mode 5: preset turning radius R of a course change, > 0").parameter()
+        .unit(units::M).start(P.turn_radius).positive()
+        => field(m.reference.params.turn_radius);
+    PRESET_RATE_OF_TURN = 43: real("preset_rate_of_turn", "Rate of turn in force: mode 4 rate_of_turn, mode 5 speed/turn_radius, else 0")
+        .output().unit(units::RAD_PER_S).depends_on(&[SPEED]).initially_depends_on(&[MODE, RATE_OF_TURN, TURN_RADIUS, SPEED])
+        => get(m.reference.params.preset_rate_of_turn(m.speed));
 }
 
 /// HeadingReference as an FMU: the reference generator, its input and the time.
@@ -95,6 +118,8 @@ fmi2::fmu_variables! {
 pub struct HeadingReferenceFmu {
     reference: HeadingReference,
     setpoint: f64,
+    /// Input `speed`, handed to the reference at each step.
+    speed: f64,
     time: f64,
     /// ψ_d, r_d, a_d at `time` (recomputed after a step or set).
     #[serde(skip)]
@@ -122,6 +147,7 @@ impl Model for HeadingReferenceFmu {
         HeadingReferenceFmu {
             reference: HeadingReference::new(ReferenceParams::default()),
             setpoint: 0.0,
+            speed: 0.0,
             time: 0.0,
             cache: None,
         }
@@ -140,6 +166,7 @@ impl Model for HeadingReferenceFmu {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        self.reference.speed = self.speed;
         self.reference.step(t, h, self.setpoint)?;
         self.time = t + h;
         self.cache = None;
@@ -148,8 +175,8 @@ impl Model for HeadingReferenceFmu {
 
     fn validate_state(&self) -> Result<(), String> {
         self.reference.validate_state()?;
-        if !(self.setpoint.is_finite() && self.time.is_finite()) {
-            return Err("the setpoint or the time is not finite".into());
+        if !(self.setpoint.is_finite() && self.time.is_finite() && self.speed.is_finite() && self.speed >= 0.0) {
+            return Err("the setpoint, the speed or the time is not finite (or the speed is negative)".into());
         }
         Ok(())
     }

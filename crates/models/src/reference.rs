@@ -22,6 +22,12 @@
 //!   (anti-windup), so the filter leaves a limit as soon as its own jerk
 //!   asks for it.
 //!
+//! * Turns at a preset rate of turn (mode 4) or turning radius (mode 5,
+//!   rate U/R from the `speed` input): the rate profile of a helmsman, a
+//!   braking curve r*(Δ) toward the setpoint that cruises at the preset rate
+//!   and decelerates at half of a_max, followed through two lags so that ψ_d,
+//!   r_d, a_d stay exact derivatives of each other ([`ReferenceParams::turn_rhs`]).
+//!
 //! Headings are not wrapped: a setpoint of 370° is a turn through 370°.
 
 use crate::{clamp, finite, math, non_negative, positive, substep_count};
@@ -52,15 +58,22 @@ pub enum ReferenceMode {
     /// limits derived from the steering gear and the ship's K, T, α
     /// ([`ReferenceParams::limits`]) instead of `max_yaw_rate`, `max_yaw_accel`.
     ShipLimited = 3,
+    /// Course change to `heading_setpoint` at the preset rate of turn `rate_of_turn`.
+    RateOfTurn = 4,
+    /// Course change to `heading_setpoint` at the preset turning radius
+    /// `turn_radius`: rate of turn U/R with U the `speed` input.
+    TurnRadius = 5,
 }
 
 impl ReferenceMode {
-    /// The mode for its interface number 1 or 2.
+    /// The mode for its interface number 1 to 5.
     pub fn from_i32(v: i32) -> Option<ReferenceMode> {
         match v {
             1 => Some(ReferenceMode::Harmonic),
             2 => Some(ReferenceMode::Setpoint),
             3 => Some(ReferenceMode::ShipLimited),
+            4 => Some(ReferenceMode::RateOfTurn),
+            5 => Some(ReferenceMode::TurnRadius),
             _ => None,
         }
     }
@@ -105,6 +118,10 @@ pub struct ReferenceParams {
     /// Mode 3: share ρ ∈ (0, 1] of δ_max and δ'_max the reference may use;
     /// the rest is left to the feedback.
     pub rudder_margin: f64,
+    /// Mode 4: preset rate of turn (rad/s).
+    pub rate_of_turn: f64,
+    /// Mode 5: preset turning radius (m).
+    pub turn_radius: f64,
 }
 
 /// The limits the setpoint filter enforces: |r_d| ≤ r_max, |a_d| ≤ a_max and
@@ -193,6 +210,8 @@ impl ReferenceParams {
         rudder_limit: 35.0_f64.to_radians(),
         rudder_rate_limit: 2.3_f64.to_radians(),
         rudder_margin: 0.5,
+        rate_of_turn: 0.5_f64.to_radians(),
+        turn_radius: 1000.0,
     };
 
     /// Checks the parameters; the message names the offending parameter and value.
@@ -217,6 +236,8 @@ impl ReferenceParams {
         if self.rudder_margin > 1.0 {
             return Err(format!("parameter rudder_margin = {} must be <= 1", self.rudder_margin));
         }
+        positive("rate_of_turn", self.rate_of_turn)?;
+        positive("turn_radius", self.turn_radius)?;
         Ok(())
     }
 
@@ -232,13 +253,17 @@ impl ReferenceParams {
     /// a_max   ← min(a_max, ½ρ|K|δ'_max / H'(r_max))
     /// j_max    = (ρ|K|δ'_max − H'(r_max)·a_max) / T  (R3) rudder rate
     /// ```
+    ///
+    /// Mode 4: r_max = `rate_of_turn`; mode 5: no fixed rate limit (it is
+    /// speed/turn_radius); both with a_max = `max_yaw_accel`.
     pub fn limits(&self) -> FilterLimits {
+        let max_yaw_rate = match self.mode {
+            ReferenceMode::RateOfTurn => self.rate_of_turn,
+            ReferenceMode::TurnRadius => f64::INFINITY,
+            _ => self.max_yaw_rate,
+        };
         if self.mode != ReferenceMode::ShipLimited {
-            return FilterLimits {
-                max_yaw_rate: self.max_yaw_rate,
-                max_yaw_accel: self.max_yaw_accel,
-                max_yaw_jerk: f64::INFINITY,
-            };
+            return FilterLimits { max_yaw_rate, max_yaw_accel: self.max_yaw_accel, max_yaw_jerk: f64::INFINITY };
         }
         ship_limits(
             self.ship_k,
@@ -260,6 +285,44 @@ impl ReferenceParams {
     }
 }
 
+impl ReferenceParams {
+    /// The preset rate of turn (rad/s, ≥ 0) of modes 4 and 5 at the ship's
+    /// `speed` (mode 5: U/R); modes 1–3 have none (0).
+    pub fn preset_rate_of_turn(&self, speed: f64) -> f64 {
+        match self.mode {
+            ReferenceMode::RateOfTurn => self.rate_of_turn,
+            ReferenceMode::TurnRadius => speed.max(0.0) / self.turn_radius,
+            _ => 0.0,
+        }
+    }
+
+    /// Right-hand side of the turn of modes 4 and 5 for the state
+    /// `[ψ_d, r_d, a_d]`, setpoint ψ_r and preset rate R:
+    ///
+    /// ```text
+    /// Δ  = ψ_r − ψ_d,   c = a_b/ω_n,   a_b = ½·a_max
+    /// r* = sign(Δ)·min(R, √(2a_b|Δ| + c²) − c)          braking curve
+    /// a* = clamp(4ω_n·(r* − r_d), ±a_max)
+    /// ψ_d' = r_d,  r_d' = a_d,  a_d' = 16ω_n·(a* − a_d)
+    /// ```
+    ///
+    /// r* cruises at R and decelerates at a_b (half of a_max, the margin for
+    /// the lags), with slope ω_n at Δ = 0: the final approach is linear with
+    /// the real poles of s³ + 16ω·s² + 64ω²·s + 64ω³ (−1.53ω, −4.0ω,
+    /// −10.5ω), so ψ_d does not overshoot the setpoint. |a_d| ≤ a_max, and
+    /// r_d rises to R without overshoot (critically damped).
+    fn turn_rhs(&self, x: [f64; 3], psi_r: f64, rate: f64) -> [f64; 3] {
+        let w = self.omega_n;
+        let a_b = 0.5 * self.max_yaw_accel;
+        let c = a_b / w;
+        let gap = psi_r - x[0];
+        let braking = math::sqrt(2.0 * a_b * gap.abs() + c * c) - c;
+        let r_target = braking.min(rate).copysign(gap);
+        let a_target = clamp(4.0 * w * (r_target - x[1]), -self.max_yaw_accel, self.max_yaw_accel);
+        [x[1], x[2], 16.0 * w * (a_target - x[2])]
+    }
+}
+
 /// The heading reference: parameters and the filter state at the current time.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HeadingReference {
@@ -273,6 +336,9 @@ pub struct HeadingReference {
     pub yaw_accel: f64,
     /// `params.limits()`, computed once.
     pub limits: FilterLimits,
+    /// Mode 5: the ship's speed U (m/s), an input held over a step.
+    #[serde(default)]
+    pub speed: f64,
 }
 
 impl HeadingReference {
@@ -280,7 +346,7 @@ impl HeadingReference {
     pub fn new(params: ReferenceParams) -> Self {
         let heading = params.heading_start;
         let limits = params.limits();
-        Self { params, heading, yaw_rate: 0.0, yaw_accel: 0.0, limits }
+        Self { params, heading, yaw_rate: 0.0, yaw_accel: 0.0, limits, speed: 0.0 }
     }
 
     /// (ψ_d, r_d, a_d) at time `t`, the reference's current time. Harmonic
@@ -297,6 +363,7 @@ impl HeadingReference {
             ReferenceMode::Setpoint | ReferenceMode::ShipLimited => {
                 (self.heading, self.yaw_rate, self.limits.applied_accel(self.yaw_rate, self.yaw_accel))
             }
+            ReferenceMode::RateOfTurn | ReferenceMode::TurnRadius => (self.heading, self.yaw_rate, self.yaw_accel),
         }
     }
 
@@ -339,6 +406,32 @@ impl HeadingReference {
         let lim = &self.limits;
         let mut x = [self.heading, self.yaw_rate, self.yaw_accel];
         let axpy = |x: [f64; 3], s: f64, k: [f64; 3]| [x[0] + s * k[0], x[1] + s * k[1], x[2] + s * k[2]];
+        if matches!(p.mode, ReferenceMode::RateOfTurn | ReferenceMode::TurnRadius) {
+            if !self.speed.is_finite() {
+                return Err(format!("input speed = {} is not finite", self.speed));
+            }
+            let rate = p.preset_rate_of_turn(self.speed);
+            for i in 0..n {
+                let k1 = p.turn_rhs(x, heading_setpoint, rate);
+                let k2 = p.turn_rhs(axpy(x, 0.5 * hs, k1), heading_setpoint, rate);
+                let k3 = p.turn_rhs(axpy(x, 0.5 * hs, k2), heading_setpoint, rate);
+                let k4 = p.turn_rhs(axpy(x, hs, k3), heading_setpoint, rate);
+                for j in 0..3 {
+                    x[j] += hs / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+                }
+                // The lags keep |a_d| ≤ a_max and r_d below R; the clamps
+                // only remove round-off.
+                x[2] = clamp(x[2], -p.max_yaw_accel, p.max_yaw_accel);
+                if p.mode == ReferenceMode::RateOfTurn {
+                    x[1] = clamp(x[1], -rate, rate);
+                }
+                if !x.iter().all(|v| v.is_finite()) {
+                    return Err(format!("reference state became non-finite at t={}", t + (i + 1) as f64 * hs));
+                }
+            }
+            [self.heading, self.yaw_rate, self.yaw_accel] = x;
+            return Ok(());
+        }
         for i in 0..n {
             let k1 = p.filter_rhs(lim, x, heading_setpoint);
             let k2 = p.filter_rhs(lim, axpy(x, 0.5 * hs, k1), heading_setpoint);
@@ -373,6 +466,9 @@ impl HeadingReference {
         if self.limits != p.limits() {
             return Err("state limits do not follow from the parameters".into());
         }
+        if !(self.speed.is_finite() && self.speed >= 0.0) {
+            return Err(format!("input speed = {} must be finite and >= 0", self.speed));
+        }
         if self.yaw_rate.abs() > self.limits.max_yaw_rate * (1.0 + 1e-12) {
             return Err(format!(
                 "state yaw_rate = {} exceeds max_yaw_rate = {}",
@@ -399,8 +495,12 @@ mod tests {
         assert_eq!(ReferenceMode::from_i32(1), Some(ReferenceMode::Harmonic));
         assert_eq!(ReferenceMode::from_i32(2), Some(ReferenceMode::Setpoint));
         assert_eq!(ReferenceMode::from_i32(3), Some(ReferenceMode::ShipLimited));
-        assert_eq!(ReferenceMode::from_i32(4), None);
+        assert_eq!(ReferenceMode::from_i32(4), Some(ReferenceMode::RateOfTurn));
+        assert_eq!(ReferenceMode::from_i32(5), Some(ReferenceMode::TurnRadius));
+        assert_eq!(ReferenceMode::from_i32(6), None);
+        assert_eq!(ReferenceMode::from_i32(0), None);
         assert_eq!(ReferenceMode::Setpoint.as_i32(), 2);
+        assert_eq!(ReferenceMode::TurnRadius.as_i32(), 5);
     }
 
     #[test]
@@ -553,5 +653,68 @@ mod tests {
         assert!(d_share <= rho * (1.0 + 1e-9));
         assert!(rate_share <= 1.0, "the knee must stay inside the gear's rate");
         assert!((r.outputs(200.0).0 - 90.0_f64.to_radians()).abs() < 1e-3);
+    }
+
+    /// Runs a turn of mode 4 or 5 to `setpoint` at `speed`, checking the
+    /// limits at every sample; returns (t, ψ_d, r_d, a_d).
+    fn turn(p: &ReferenceParams, setpoint: f64, speed: f64, t_end: f64) -> Vec<(f64, f64, f64, f64)> {
+        let mut r = HeadingReference::new(p.clone());
+        r.speed = speed;
+        let rate = p.preset_rate_of_turn(speed);
+        let n = (t_end / 0.01).round() as usize;
+        let mut out = Vec::with_capacity(n + 1);
+        for k in 0..=n {
+            let t = k as f64 * 0.01;
+            let (psi, rd, ad) = r.outputs(t);
+            assert!(rd.abs() <= rate * (1.0 + 1e-12), "r_d = {rd} beyond the preset {rate}");
+            assert!(ad.abs() <= p.max_yaw_accel, "a_d = {ad}");
+            out.push((t, psi, rd, ad));
+            r.step(t, 0.01, setpoint).unwrap();
+        }
+        out
+    }
+
+    #[test]
+    fn turns_at_the_preset_rate_without_overshoot() {
+        let p = ReferenceParams { mode: ReferenceMode::RateOfTurn, ..Default::default() };
+        let rate = p.rate_of_turn;
+        for deg in [-90.0_f64, -10.0, 5.0, 10.0, 30.0, 90.0, 180.0] {
+            let sp = deg.to_radians();
+            let traj = turn(&p, sp, 0.0, 40.0 + 1.5 * deg.abs() / rate.to_degrees());
+            let overshoot = traj.iter().map(|s| (s.1 - sp) * sp.signum()).fold(f64::MIN, f64::max);
+            let peak = traj.iter().map(|s| s.2.abs()).fold(0.0, f64::max);
+            let last = traj.last().unwrap();
+            println!("{deg}°: overshoot {:.2e} rad, peak rate {:.4} of the preset", overshoot, peak / rate);
+            assert!(overshoot <= 1e-9, "{deg}°: ψ_d overshoots by {overshoot}");
+            assert!((last.1 - sp).abs() < 1e-3, "{deg}°: ends at {}", last.1);
+            if deg.abs() >= 30.0 {
+                // A long turn cruises at the preset rate.
+                let at_rate = traj.iter().filter(|s| (s.2.abs() - rate).abs() < 1e-6 * rate).count();
+                assert!(at_rate as f64 * 0.01 > 0.5 * (deg.abs().to_radians() / rate - 20.0), "{deg}°: {at_rate}");
+            }
+            // ψ_d, r_d, a_d are derivatives of each other.
+            for w in traj.windows(3) {
+                assert!(((w[2].1 - w[0].1) / 0.02 - w[1].2).abs() < 1e-6);
+                assert!(((w[2].2 - w[0].2) / 0.02 - w[1].3).abs() < 1e-4);
+            }
+        }
+    }
+
+    #[test]
+    fn turns_at_the_preset_radius_follow_the_speed() {
+        let p = ReferenceParams { mode: ReferenceMode::TurnRadius, turn_radius: 800.0, ..Default::default() };
+        let traj = turn(&p, 2.0, 8.0, 400.0);
+        // 2 rad at 0.01 rad/s: cruising from ≈ 10 s until braking ≈ 0.26 rad before the end.
+        let cruise = traj.iter().filter(|s| s.0 > 50.0 && s.0 < 150.0).map(|s| s.2);
+        for rd in cruise {
+            assert!((rd - 0.01).abs() < 1e-9, "r_d = {rd}, U/R = 0.01");
+        }
+        // No speed, no turn.
+        let still = turn(&p, 1.0, 0.0, 50.0);
+        assert!(still.iter().all(|s| s.1 == 0.0));
+        let mut r = HeadingReference::new(p);
+        r.speed = f64::NAN;
+        assert!(r.step(0.0, 0.01, 1.0).unwrap_err().contains("speed"));
+        assert!(r.validate_state().is_err());
     }
 }
