@@ -11,6 +11,7 @@
 //! [`ExperimentOptions`]); `report` writes the Markdown, the JSON and the
 //! figures. The command line lives in the binary.
 
+pub mod autopilot;
 mod report;
 
 pub use report::{report, write};
@@ -60,6 +61,8 @@ pub struct Studies {
     pub results: Results,
     /// Each course change with its samples.
     pub course_runs: Vec<(CourseChange, Vec<Sample>)>,
+    /// The runs of the wave and turn studies the figures show.
+    pub autopilot_runs: autopilot::AutopilotRuns,
 }
 
 /// The two ships of the course-change study.
@@ -207,6 +210,9 @@ pub struct Results {
     pub landscapes: Vec<Landscape>,
     /// PSO re-runs.
     pub pso: Vec<PsoRerun>,
+    /// Wave filter and turns by rate and radius (issue 16).
+    #[serde(default)]
+    pub autopilot: autopilot::AutopilotResults,
 }
 
 /// Law 4's settings for the paper ship with the ±35°, 2.3 °/s gear (docs/law4.md).
@@ -524,6 +530,9 @@ pub fn compute(opts: &ExperimentOptions, mut progress: impl FnMut(&str)) -> Resu
             opts.seed,
         )?,
     ];
-    let results = Results { seed: opts.seed, course_changes, mismatches: cases, monte_carlo, landscapes, pso };
-    Ok(Studies { results, course_runs })
+    progress("waves and turns");
+    let (autopilot, autopilot_runs) = autopilot::compute(opts.seed);
+    let results =
+        Results { seed: opts.seed, course_changes, mismatches: cases, monte_carlo, landscapes, pso, autopilot };
+    Ok(Studies { results, course_runs, autopilot_runs })
 }

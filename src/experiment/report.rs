@@ -28,6 +28,7 @@ pub fn write(dir: &Path, studies: &Studies) -> Result<[PathBuf; 3]> {
     let results = &studies.results;
     mc_figure(&figures, &results.monte_carlo)?;
     landscape_figure(&figures, &results.landscapes)?;
+    autopilot::figures(&figures, &studies.autopilot_runs).map_err(anyhow::Error::msg)?;
     let json = dir.join("EXPERIMENTS.json");
     std::fs::write(&json, serde_json::to_string_pretty(results)? + "\n")
         .with_context(|| format!("cannot write {}", json.display()))?;
@@ -265,5 +266,7 @@ pub fn report(r: &Results) -> String {
             p.best_position[2]
         );
     }
+    let _ = writeln!(o);
+    autopilot::report(&mut o, &r.autopilot, FIGURES);
     o
 }

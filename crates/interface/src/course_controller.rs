@@ -56,6 +56,7 @@ const FEEDTHROUGH_AND_PARAMETERS: &[u32] = &[
     WAVE_FILTER_DAMPING,
     WAVE_FILTER_NOTCH_DAMPING,
     WAVE_FILTER_BANDWIDTH,
+    WAVE_FILTER_RATE_GAIN,
 ];
 /// What the wave filter's estimates depend on: the first sample starts the
 /// observer at the measurements.
@@ -198,7 +199,7 @@ fmi2::fmu_variables! {
     HEADING_WEIGHT = 76: real via gain("heading_weight", "Law 4: weight w > 0 of the heading term of the Lyapunov function (C10)")
         .start(P.heading_weight)
         => field(m.controller.params.heading_weight);
-    WAVE_FILTER_ENABLED = 90: boolean("wave_filter_enabled", "Wave filter: the law acts on the estimated low-frequency heading and yaw rate (passive observer, Fossen & Strand 1999) instead of the measured ones")
+    WAVE_FILTER_ENABLED = 90: boolean("wave_filter_enabled", "Wave filter: the law acts on the low-frequency heading and yaw rate estimated from the measured ones (passive observer after Fossen & Strand 1999)")
         .parameter().bool_start(P.wave_filter.enabled)
         => field(m.controller.params.wave_filter.enabled);
     WAVE_FILTER_PEAK_FREQUENCY = 91: real("wave_filter_peak_frequency", "Wave filter: peak frequency ω₀ of its wave model (the notch), > wave_filter_bandwidth")
@@ -213,16 +214,19 @@ fmi2::fmu_variables! {
     WAVE_FILTER_BANDWIDTH = 94: real("wave_filter_bandwidth", "Wave filter: bandwidth ω_o of the low-frequency estimate (triple pole of the heading, rate and bias errors), < wave_filter_peak_frequency")
         .parameter().unit(units::PER_S).start(P.wave_filter.bandwidth).positive()
         => field(m.controller.params.wave_filter.bandwidth);
-    HEADING_ESTIMATE = 95: real via feedthrough("heading_estimate", "Wave filter: estimated low-frequency heading ψ̂ the law acts on (the measured heading when the filter is off)", MEASUREMENTS)
+    WAVE_FILTER_RATE_GAIN = 95: real("wave_filter_rate_gain", "Wave filter: gain l_r of the correction of r̂ from the measured yaw rate, ≥ 0")
+        .parameter().unit(units::PER_S).start(P.wave_filter.rate_gain).min(0.0)
+        => field(m.controller.params.wave_filter.rate_gain);
+    HEADING_ESTIMATE = 96: real via feedthrough("heading_estimate", "Wave filter: estimated low-frequency heading ψ̂ the law acts on (the measured heading when the filter is off)", MEASUREMENTS)
         .unit(units::RAD)
         => get(m.estimate()[2]);
-    YAW_RATE_ESTIMATE = 96: real via feedthrough("yaw_rate_estimate", "Wave filter: estimated low-frequency yaw rate r̂ the law acts on (the measured yaw rate when off)", MEASUREMENTS)
+    YAW_RATE_ESTIMATE = 97: real via feedthrough("yaw_rate_estimate", "Wave filter: estimated low-frequency yaw rate r̂ the law acts on (the measured yaw rate when off)", MEASUREMENTS)
         .unit(units::RAD_PER_S)
         => get(m.estimate()[3]);
-    WAVE_HEADING_ESTIMATE = 97: real via feedthrough("wave_heading_estimate", "Wave filter: estimated wave-frequency yaw ψ̂_w (0 when off)", MEASUREMENTS)
+    WAVE_HEADING_ESTIMATE = 98: real via feedthrough("wave_heading_estimate", "Wave filter: estimated wave-frequency yaw ψ̂_w (0 when off)", MEASUREMENTS)
         .unit(units::RAD)
         => get(m.estimate()[1]);
-    YAW_BIAS_ESTIMATE = 98: real via feedthrough("yaw_bias_estimate", "Wave filter: estimated bias b̂ of T·r' + r + α·r³ + b = K·δ (model error, slow disturbances; 0 when off)", MEASUREMENTS)
+    YAW_BIAS_ESTIMATE = 99: real via feedthrough("yaw_bias_estimate", "Wave filter: estimated bias b̂ of T·r' + b = K·δ (the yaw damping, model error and slow disturbances; 0 when off)", MEASUREMENTS)
         .unit(units::RAD_PER_S)
         => get(m.estimate()[4]);
 }

@@ -35,8 +35,8 @@ pub use controller::{ControllerInputs, ControllerOutputs, ControllerParams, Cour
 pub use mariner::{MarinerParams, MarinerShip};
 pub use nomoto::{NomotoParams, NomotoShip};
 pub use nomoto2::{Nomoto2Params, Nomoto2Ship};
-pub use waves::{InSeaway, WaveParams, Waves};
 pub use reference::{FilterLimits, HeadingReference, ReferenceMode, ReferenceParams};
+pub use waves::{InSeaway, WaveParams, Waves};
 
 /// Number N of communication steps of `step` from `start` to `stop`, with
 /// samples at start + k·step, k = 0..=N: the one rule of the in-process

@@ -233,10 +233,12 @@ impl Waves {
     fn output_at(&self, t: f64, x: [f64; 2]) -> [f64; 3] {
         let p = &self.params;
         let w = p.peak_frequency;
-        let (psi_w, rate_w) =
-            if p.enabled { (x[1], -w * w * x[0] - 2.0 * p.damping * w * x[1]) } else { (0.0, 0.0) };
-        let noise =
-            if p.heading_noise > 0.0 { p.heading_noise * gaussian(p.seed, STREAM_SENSOR, self.grid_index(t)) } else { 0.0 };
+        let (psi_w, rate_w) = if p.enabled { (x[1], -w * w * x[0] - 2.0 * p.damping * w * x[1]) } else { (0.0, 0.0) };
+        let noise = if p.heading_noise > 0.0 {
+            p.heading_noise * gaussian(p.seed, STREAM_SENSOR, self.grid_index(t))
+        } else {
+            0.0
+        };
         [psi_w, rate_w, noise]
     }
 

@@ -647,9 +647,8 @@ impl CourseController {
         } else {
             self.wave_filter
         };
-        let all_finite = [h1.values(), h2.values(), history.as_flattened(), &filter, &chi, &wave]
-            .iter()
-            .all(|xs| finite_all(xs));
+        let all_finite =
+            [h1.values(), h2.values(), history.as_flattened(), &filter, &chi, &wave].iter().all(|xs| finite_all(xs));
         if !all_finite {
             return Err(format!(
                 "controller state became non-finite (alpha' = {:?}, beta' = {:?}, x = {:?})",

@@ -1,6 +1,7 @@
-//! Wave filter: a nonlinear passive observer in the style of Fossen & Strand
-//! (1999) that estimates the low-frequency heading ψ̂ and yaw rate r̂ from the
-//! measured heading y = ψ + ψ_w (+ noise), so that the autopilot does not
+//! Wave filter: a passive observer in the style of Fossen & Strand (1999)
+//! that estimates the low-frequency heading ψ̂ and yaw rate r̂ from the
+//! measured heading y = ψ + ψ_w (+ noise), with a weak correction from the
+//! measured yaw rate y_r = r + ψ̇_w, so that the autopilot does not
 //! answer the ship's first-order wave motion with rudder (MSC.64(67) Annex 3:
 //! "prevent unnecessary rudder activity caused by the normal yaw motion of
 //! the ship in a seaway").
@@ -15,20 +16,28 @@
 //! ξ̂₁'  = ξ̂₂ + k₁·ỹ                       k₁ = −2(ζ_n − λ)·ω_c/ω₀
 //! ξ̂₂'  = −ω₀²·ξ̂₁ − 2λω₀·ξ̂₂ + k₂·ỹ       k₂ = 2ω₀·(ζ_n − λ)
 //! ψ̂'   = r̂ + l₁·ỹ
-//! r̂'   = (K·δ − r̂ − α·r̂³ − b̂)/T + l₂·ỹ
+//! r̂'   = (K·δ − b̂)/T + l₂·ỹ + l_r·(y_r − r̂ − ψ̂̇_w)    ψ̂̇_w = −ω₀²·ξ̂₁ − 2λω₀·ξ̂₂
 //! b̂'   = −l₃·ỹ
 //! ```
 //!
 //! The wave model (ω₀, λ) is the ship FMUs' (`wave_peak_frequency`,
 //! `wave_damping`); with ζ_n > λ the wave part acts as a notch at ω₀. The
-//! low-frequency part is the controller's own nominal Nomoto model (K, T, α)
-//! with a bias b̂ (in the units of T·r', like the ships' disturbance) that
-//! absorbs slowly varying model error. Its gains put the three poles of the
-//! linearised heading/rate/bias error at −ω_o (l₁ = 3ω_o − 1/T,
-//! l₂ = 3ω_o² − l₁/T, l₃ = ω_o³·T), and the notch's ω_c is l₁. The
-//! observer is integrated over each sample with y and the measured rudder
-//! angle δ held (RK4, sub-steps ≤ 0.01 s); the law sees the estimate at the
-//! sample, from the measurements up to the previous one.
+//! low-frequency part is the controller's nominal rudder gain K/T with a
+//! bias b̂ (in the units of T·r', like the ships' disturbance) that takes up
+//! the whole yaw damping r + α·r³ + Δ(ψ, r) and slow disturbances: the
+//! observer then needs no damping model, which matters because the paper's
+//! ship is open-loop unstable (c_r = −2) while the controller's nominal model
+//! is stable. Gains: the three poles of the linearised heading/rate/bias
+//! error at −ω_o (l₁ = 3ω_o, l₂ = 3ω_o², l₃ = ω_o³·T); the notch's ω_c is
+//! l₁. Fossen & Strand's observer uses the compass alone; with it alone the
+//! loop of the paper's gains on the unstable ship is not stable for any ω_o
+//! (the linearised closed loop has a pole at +0.04 1/s), so the measured yaw
+//! rate corrects r̂ with the small gain l_r against what the wave model
+//! predicts of it (linearised closed loops of PD and law 1's gains on both
+//! ships, c_r from −3 to 0: every pole left of −0.045 1/s at the start
+//! values). The observer is integrated over each sample with y, y_r and the
+//! measured rudder angle δ held (RK4, sub-steps ≤ 0.01 s); the law sees the
+//! estimate at the sample, from the measurements up to the previous one.
 
 use super::{ControllerInputs, ControllerParams};
 use crate::{math, positive, substep_count};
@@ -50,13 +59,39 @@ pub struct WaveFilterParams {
     pub notch_damping: f64,
     /// Bandwidth ω_o of the low-frequency estimate (rad/s), below ω₀.
     pub bandwidth: f64,
+    /// Gain l_r of the yaw-rate correction (1/s), ≥ 0.
+    pub rate_gain: f64,
 }
 
 impl WaveFilterParams {
-    /// Off; tuned for the ships' typical seaway (ω₀ = 0.8 rad/s, λ = 0.1):
-    /// ζ_n = 1, ω_o = 0.2 rad/s (a quarter of ω₀).
-    pub const OFF: WaveFilterParams =
-        WaveFilterParams { enabled: false, peak_frequency: 0.8, damping: 0.1, notch_damping: 1.0, bandwidth: 0.2 };
+    /// Off; tuned for the paper's ship in the ships' typical seaway
+    /// (ω₀ = 0.8 rad/s, λ = 0.1): ζ_n = 0.3, ω_o = 0.2 rad/s, l_r = 0.1 1/s,
+    /// the best of a grid over ω_o ∈ [0.1, 0.3], ζ_n ∈ [0.3, 2],
+    /// l_r ∈ [0, 0.2] for the linearised loops of PD and of law 1's gains
+    /// with c_r ∈ {−3, −2, 0}: every pole left of −0.02 1/s, and the
+    /// rudder-rate response to ψ_w over 0.5–1.2 rad/s cut to 13–15 % of the
+    /// unfiltered law's. A slower, stable ship takes a slower, wider filter
+    /// ([`WaveFilterParams::SLOW_SHIP`]).
+    pub const OFF: WaveFilterParams = WaveFilterParams {
+        enabled: false,
+        peak_frequency: 0.8,
+        damping: 0.1,
+        notch_damping: 0.3,
+        bandwidth: 0.2,
+        rate_gain: 0.1,
+    };
+
+    /// The same grid's best for the Mariner (T ≈ 64 s, stable): ζ_n = 1,
+    /// ω_o = 0.1 rad/s, no yaw-rate correction; every pole left of −0.04 1/s,
+    /// the rudder-rate response to the waves cut to 2–3 %. Enabled.
+    pub const SLOW_SHIP: WaveFilterParams = WaveFilterParams {
+        enabled: true,
+        peak_frequency: 0.8,
+        damping: 0.1,
+        notch_damping: 1.0,
+        bandwidth: 0.1,
+        rate_gain: 0.0,
+    };
 
     /// Checks the parameters; the message names the offending one.
     pub fn validate(&self) -> Result<(), String> {
@@ -64,6 +99,7 @@ impl WaveFilterParams {
         positive("wave_filter_damping", self.damping)?;
         positive("wave_filter_notch_damping", self.notch_damping)?;
         positive("wave_filter_bandwidth", self.bandwidth)?;
+        crate::non_negative("wave_filter_rate_gain", self.rate_gain)?;
         if self.notch_damping <= self.damping {
             return Err(format!(
                 "parameter wave_filter_notch_damping = {} must be > wave_filter_damping = {} (else there is no notch)",
@@ -90,11 +126,10 @@ impl Default for WaveFilterParams {
 /// Observer state [ξ̂₁, ξ̂₂, ψ̂, r̂, b̂].
 pub type State = [f64; 5];
 
-/// The state at the first sample: ψ̂ = y, r̂ = the measured rate, no wave,
-/// and the bias that puts the nominal model at rest (r̂' = 0).
+/// The state at the first sample: ψ̂ = y, r̂ = y_r, no wave, and the bias
+/// that puts the model at rest (r̂' = 0).
 pub(super) fn start(p: &ControllerParams, inp: &ControllerInputs) -> State {
-    let r = inp.yaw_rate;
-    [0.0, 0.0, inp.heading, r, p.k * inp.rudder_angle - r - p.alpha * r * r * r]
+    [0.0, 0.0, inp.heading, inp.yaw_rate, p.k * inp.rudder_angle]
 }
 
 /// `inp` with the heading and yaw rate replaced by the estimates of `x`.
@@ -102,22 +137,22 @@ pub(super) fn estimated(inp: &ControllerInputs, x: &State) -> ControllerInputs {
     ControllerInputs { heading: x[2], yaw_rate: x[3], ..inp.clone() }
 }
 
-fn rhs(p: &ControllerParams, x: &State, y: f64, delta: f64) -> State {
+/// The observer's right-hand side for the measured heading y, yaw rate y_r
+/// and rudder angle δ.
+fn rhs(p: &ControllerParams, x: &State, y: f64, y_r: f64, delta: f64) -> State {
     let f = &p.wave_filter;
-    let (w0, lam) = (f.peak_frequency, f.damping);
-    let a = 1.0 / p.t;
-    let l1 = 3.0 * f.bandwidth - a;
-    let l2 = 3.0 * f.bandwidth * f.bandwidth - l1 * a;
-    let l3 = math::powi(f.bandwidth, 3) * p.t;
+    let (w0, lam, wo) = (f.peak_frequency, f.damping, f.bandwidth);
+    let (l1, l2, l3) = (3.0 * wo, 3.0 * wo * wo, math::powi(wo, 3) * p.t);
     let k1 = -2.0 * (f.notch_damping - lam) * l1 / w0;
     let k2 = 2.0 * w0 * (f.notch_damping - lam);
     let [x1, x2, psi, r, b] = *x;
     let innovation = y - psi - x2;
+    let wave_rate = -w0 * w0 * x1 - 2.0 * lam * w0 * x2;
     [
         x2 + k1 * innovation,
-        -w0 * w0 * x1 - 2.0 * lam * w0 * x2 + k2 * innovation,
+        wave_rate + k2 * innovation,
         r + l1 * innovation,
-        (p.k * delta - r - p.alpha * r * r * r - b) * a + l2 * innovation,
+        (p.k * delta - b) / p.t + l2 * innovation + f.rate_gain * (y_r - r - wave_rate),
         -l3 * innovation,
     ]
 }
@@ -127,14 +162,14 @@ fn rhs(p: &ControllerParams, x: &State, y: f64, delta: f64) -> State {
 pub(super) fn advance(p: &ControllerParams, x: &State, inp: &ControllerInputs, ts: f64) -> State {
     let n = substep_count(ts, MAX_STEP);
     let h = ts / n as f64;
-    let (y, delta) = (inp.heading, inp.rudder_angle);
+    let (y, y_r, delta) = (inp.heading, inp.yaw_rate, inp.rudder_angle);
     let axpy = |x: &State, s: f64, k: &State| -> State { std::array::from_fn(|i| x[i] + s * k[i]) };
     let mut x = *x;
     for _ in 0..n {
-        let k1 = rhs(p, &x, y, delta);
-        let k2 = rhs(p, &axpy(&x, 0.5 * h, &k1), y, delta);
-        let k3 = rhs(p, &axpy(&x, 0.5 * h, &k2), y, delta);
-        let k4 = rhs(p, &axpy(&x, h, &k3), y, delta);
+        let k1 = rhs(p, &x, y, y_r, delta);
+        let k2 = rhs(p, &axpy(&x, 0.5 * h, &k1), y, y_r, delta);
+        let k3 = rhs(p, &axpy(&x, 0.5 * h, &k2), y, y_r, delta);
+        let k4 = rhs(p, &axpy(&x, h, &k3), y, y_r, delta);
         x = std::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
     }
     x
@@ -145,13 +180,16 @@ mod tests {
     use super::*;
 
     fn params() -> ControllerParams {
-        ControllerParams { wave_filter: WaveFilterParams { enabled: true, ..WaveFilterParams::OFF }, ..Default::default() }
+        ControllerParams {
+            wave_filter: WaveFilterParams { enabled: true, ..WaveFilterParams::OFF },
+            ..Default::default()
+        }
     }
 
-    /// Runs the observer on y(t) with δ = 0 and returns (t, ψ̂, r̂) samples.
-    fn run(p: &ControllerParams, y: impl Fn(f64) -> f64, t_end: f64) -> Vec<(f64, f64, f64)> {
+    /// Runs the observer on y(t) and y_r(t) with δ = 0 and returns (t, ψ̂, r̂) samples.
+    fn run(p: &ControllerParams, y: impl Fn(f64) -> f64, y_r: impl Fn(f64) -> f64, t_end: f64) -> Vec<(f64, f64, f64)> {
         let ts = 0.01;
-        let inp = |t: f64| ControllerInputs { heading: y(t), ..Default::default() };
+        let inp = |t: f64| ControllerInputs { heading: y(t), yaw_rate: y_r(t), ..Default::default() };
         let mut x = start(p, &inp(0.0));
         let n = (t_end / ts).round() as usize;
         let mut out = Vec::with_capacity(n);
@@ -170,8 +208,10 @@ mod tests {
         // A slow heading change plus a 2° oscillation at ω₀, with δ = 0: the
         // model knows nothing of the turn, the bias must take it up.
         let slow = |t: f64| 0.2 * (1.0 - (-t / 60.0).exp());
+        let slow_rate = |t: f64| 0.2 / 60.0 * (-t / 60.0).exp();
         let wave = |t: f64| 2.0_f64.to_radians() * (w0 * t).sin();
-        let out = run(&p, |t| slow(t) + wave(t), 600.0);
+        let wave_rate = |t: f64| 2.0_f64.to_radians() * w0 * (w0 * t).cos();
+        let out = run(&p, |t| slow(t) + wave(t), |t| slow_rate(t) + wave_rate(t), 600.0);
         let tail: Vec<_> = out.iter().filter(|s| s.0 > 300.0).collect();
         let err = tail.iter().map(|s| (s.1 - slow(s.0)).abs()).fold(0.0, f64::max);
         let rate = tail.iter().map(|s| s.2.abs()).fold(0.0, f64::max);
@@ -180,7 +220,7 @@ mod tests {
         assert!(err < 0.2_f64.to_radians(), "heading estimate error {err}");
         assert!(rate < 0.08_f64.to_radians(), "rate estimate {rate}");
         // Control case: the low-frequency estimate does follow a slow heading.
-        let without = run(&p, slow, 600.0);
+        let without = run(&p, slow, slow_rate, 600.0);
         let last = without.last().unwrap();
         assert!((last.1 - slow(last.0)).abs() < 1e-3);
     }
