@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{3d2e2432-b3b1-510a-ad6b-9e1168f30505}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{f9a6674a-828b-5051-833f-1776f3d1ff1e}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -238,6 +238,46 @@
     <ScalarVariable name="heading_weight" valueReference="76" description="Law 4: weight w &gt; 0 of the heading term of the Lyapunov function (C10)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.35"/>
     </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="wave_filter_enabled" valueReference="90" description="Wave filter: the law acts on the low-frequency heading and yaw rate estimated from the measured ones (passive observer after Fossen &amp; Strand 1999)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="wave_filter_peak_frequency" valueReference="91" description="Wave filter: peak frequency ω₀ of its wave model (the notch), &gt; wave_filter_bandwidth" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="wave_filter_damping" valueReference="92" description="Wave filter: relative damping λ of its wave model, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="wave_filter_notch_damping" valueReference="93" description="Wave filter: relative damping ζ_n of the notch, &gt; wave_filter_damping" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="wave_filter_bandwidth" valueReference="94" description="Wave filter: bandwidth ω_o of the low-frequency estimate (triple pole of the heading, rate and bias errors), &lt; wave_filter_peak_frequency" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="wave_filter_rate_gain" valueReference="95" description="Wave filter: gain l_r of the correction of r̂ from the measured yaw rate, ≥ 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="heading_estimate" valueReference="96" description="Wave filter: estimated low-frequency heading ψ̂ the law acts on (the measured heading when the filter is off)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="yaw_rate_estimate" valueReference="97" description="Wave filter: estimated low-frequency yaw rate r̂ the law acts on (the measured yaw rate when off)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="wave_heading_estimate" valueReference="98" description="Wave filter: estimated wave-frequency yaw ψ̂_w (0 when off)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="yaw_bias_estimate" valueReference="99" description="Wave filter: estimated bias b̂ of T·r&apos; + b = K·δ (the yaw damping, model error and slow disturbances; 0 when off)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -257,24 +297,32 @@
       <Unknown index="42" dependencies="2 3 4 5 6 7"/>
       <Unknown index="43" dependencies="2 3 4 5 6 7"/>
       <Unknown index="44" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="58" dependencies="5 6 7"/>
+      <Unknown index="59" dependencies="5 6 7"/>
+      <Unknown index="60" dependencies="5 6 7"/>
+      <Unknown index="61" dependencies="5 6 7"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
+      <Unknown index="8" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="14" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="15" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="16" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="17" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="39" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="40" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="41" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="42" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="43" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
-      <Unknown index="44" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51"/>
+      <Unknown index="13" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="14" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="15" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="16" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="17" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="39" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="40" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="41" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="42" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="43" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="44" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="58" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="59" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="60" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="61" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HeadingReference" guid="{913b50c2-f786-53c7-91b5-a5103a4827e2}" description="Desired heading with consistent yaw rate and acceleration: harmonic or a filtered course change" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HeadingReference" guid="{525a6edd-26fc-5520-bd6e-bbdf73b36f3e}" description="Desired heading with consistent yaw rate and acceleration: harmonic or a filtered course change" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HeadingReference" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -22,6 +22,13 @@
     </Unit>
     <Unit name="s2/rad2">
       <BaseUnit s="2" rad="-2"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit s="-1" m="1"/>
+      <DisplayUnit name="kn" factor="1.9438444924406046"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -87,8 +94,8 @@
       <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="mode" valueReference="10" description="1 = harmonic (paper scenario), 2 = setpoint through the reference filter, 3 = as 2 with limits from the ship and steering gear" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="3" start="1"/>
+    <ScalarVariable name="mode" valueReference="10" description="1 = harmonic (paper scenario), 2 = setpoint through the reference filter, 3 = as 2 with limits from the ship and steering gear, 4 = turn to the setpoint at the preset rate_of_turn, 5 = turn at the preset turn_radius (rate = speed/turn_radius)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="5" start="1"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="ship_K" valueReference="20" description="Mode 3: the ship&apos;s rudder gain K (only |K| matters), ≠ 0" causality="parameter" variability="fixed" initial="exact">
@@ -126,20 +133,38 @@
     <ScalarVariable name="limit_yaw_jerk" valueReference="32" description="Jerk limit j_max in force (mode 3: eq. R3; else 1e300, none)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real/>
     </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="speed" valueReference="40" description="Mode 5: the ship&apos;s speed U over ground, e.g. MarinerShip&apos;s speed output (rate of turn U/turn_radius)" causality="input" variability="continuous">
+      <Real unit="m/s" displayUnit="kn" min="0" start="0"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="rate_of_turn" valueReference="41" description="Mode 4: preset rate of turn of a course change, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="0" start="0.008726646259971648"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="turn_radius" valueReference="42" description="Mode 5: preset turning radius R of a course change, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="1000"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="preset_rate_of_turn" valueReference="43" description="Rate of turn in force: mode 4 rate_of_turn, mode 5 speed/turn_radius, else 0" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
       <Unknown index="3" dependencies=""/>
       <Unknown index="4" dependencies=""/>
       <Unknown index="5" dependencies=""/>
+      <Unknown index="27" dependencies="24"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3" dependencies="6 7 8 13 14"/>
       <Unknown index="4" dependencies="6 7 8 13 14"/>
       <Unknown index="5" dependencies="6 7 8 13 14"/>
-      <Unknown index="21" dependencies="11 12 14 15 16 17 18 19 20"/>
-      <Unknown index="22" dependencies="11 12 14 15 16 17 18 19 20"/>
-      <Unknown index="23" dependencies="11 12 14 15 16 17 18 19 20"/>
+      <Unknown index="21" dependencies="11 12 14 15 16 17 18 19 20 25"/>
+      <Unknown index="22" dependencies="11 12 14 15 16 17 18 19 20 25"/>
+      <Unknown index="23" dependencies="11 12 14 15 16 17 18 19 20 25"/>
+      <Unknown index="27" dependencies="14 24 25 26"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

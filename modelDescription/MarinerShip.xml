@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MarinerShip" guid="{238628d9-a7e2-5056-a898-7fd8b0f328da}" description="Mariner-class cargo vessel: 3-DOF nonlinear manoeuvring model with rudder servo (MSS mariner.m)" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MarinerShip" guid="{a0d04c8f-37f4-5a0e-a15e-f6394c7c1d1f}" description="Mariner-class cargo vessel: 3-DOF nonlinear manoeuvring model with rudder servo (MSS mariner.m)" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MarinerShip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -19,6 +19,9 @@
     <Unit name="m/s">
       <BaseUnit s="-1" m="1"/>
       <DisplayUnit name="kn" factor="1.9438444924406046"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
     </Unit>
     <Unit name="rad/s2">
       <BaseUnit s="-2" rad="1"/>
@@ -44,11 +47,11 @@
       <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="heading" valueReference="3" description="Heading ψ, clockwise from North, unwrapped" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="heading" valueReference="3" description="Measured heading: ψ clockwise from North, unwrapped, plus the wave yaw ψ_w and sensor noise when enabled" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="yaw_rate" valueReference="4" description="Yaw rate r = ψ&apos; (&gt; 0: bow swings to starboard)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="yaw_rate" valueReference="4" description="Measured yaw rate: r = ψ&apos; (&gt; 0: bow swings to starboard), plus ψ̇_w when the waves are on" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 5 -->
@@ -124,6 +127,38 @@
       <Real unit="s" min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <!-- index 23 -->
+    <ScalarVariable name="wave_enabled" valueReference="40" description="Add the first-order wave yaw ψ_w (K_w·s/(s² + 2λω₀s + ω₀²) on white noise) to heading and yaw_rate" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="wave_peak_frequency" valueReference="41" description="Peak frequency ω₀ of the wave spectrum, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="wave_damping" valueReference="42" description="Relative damping λ of the wave-response filter, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="wave_intensity" valueReference="43" description="White-noise intensity K_w·σ in rad·s^-1/2 (ψ_w RMS = K_w·σ/√(4λω₀)), ≥ 0" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="wave_seed" valueReference="44" description="Seed of the wave and sensor noise (same seed, same sea)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2147483647" start="1"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="heading_noise" valueReference="45" description="Standard deviation σ_v of the heading sensor&apos;s noise (0: none), ≥ 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" start="0"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="heading_low_frequency" valueReference="46" description="Low-frequency heading ψ of the manoeuvring model (without waves and noise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="wave_heading" valueReference="47" description="Wave-frequency yaw ψ_w now (0 when the waves are off)" causality="local" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 31 -->
     <ScalarVariable name="yaw_accel" valueReference="6" description="Yaw acceleration r&apos; at the current state and input" causality="local" variability="continuous">
       <Real unit="rad/s2" displayUnit="deg/s2"/>
     </ScalarVariable>
@@ -139,10 +174,11 @@
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="3" dependencies="13"/>
-      <Unknown index="4" dependencies="14"/>
+      <Unknown index="3" dependencies="13 23 24 25 26 27 28"/>
+      <Unknown index="4" dependencies="14 23 24 25 26 27"/>
       <Unknown index="5" dependencies="15"/>
       <Unknown index="6" dependencies="18"/>
       <Unknown index="7" dependencies="19"/>
@@ -150,6 +186,7 @@
       <Unknown index="9" dependencies="17"/>
       <Unknown index="10" dependencies="12 16 17"/>
       <Unknown index="11" dependencies="12 13 16 17"/>
+      <Unknown index="29" dependencies="13"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

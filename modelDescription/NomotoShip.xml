@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NomotoShip" guid="{d672ce5c-028d-55c6-81f0-19b8eea5faf2}" description="First-order nonlinear Nomoto ship with rudder servo, modelling error and disturbance (Luo &amp; Cong 2016, eq. 3-5)" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NomotoShip" guid="{e683f460-6d5a-53ab-b203-eab822c90273}" description="First-order nonlinear Nomoto ship with rudder servo, modelling error and disturbance (Luo &amp; Cong 2016, eq. 3-5)" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NomotoShip" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -47,11 +47,11 @@
       <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="heading" valueReference="3" description="Heading ψ" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="heading" valueReference="3" description="Measured heading: ψ, plus the wave yaw ψ_w and sensor noise when enabled" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="yaw_rate" valueReference="4" description="Yaw rate r = ψ&apos;" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="yaw_rate" valueReference="4" description="Measured yaw rate: r = ψ&apos;, plus the wave yaw rate ψ̇_w when enabled" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 6 -->
@@ -131,10 +131,42 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 25 -->
+    <ScalarVariable name="wave_enabled" valueReference="40" description="Add the first-order wave yaw ψ_w (K_w·s/(s² + 2λω₀s + ω₀²) on white noise) to heading and yaw_rate" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="wave_peak_frequency" valueReference="41" description="Peak frequency ω₀ of the wave spectrum, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="wave_damping" valueReference="42" description="Relative damping λ of the wave-response filter, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="wave_intensity" valueReference="43" description="White-noise intensity K_w·σ in rad·s^-1/2 (ψ_w RMS = K_w·σ/√(4λω₀)), ≥ 0" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="wave_seed" valueReference="44" description="Seed of the wave and sensor noise (same seed, same sea)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2147483647" start="1"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="heading_noise" valueReference="45" description="Standard deviation σ_v of the heading sensor&apos;s noise (0: none), ≥ 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" start="0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="heading_low_frequency" valueReference="46" description="Low-frequency heading ψ of the manoeuvring model (without waves and noise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="wave_heading" valueReference="47" description="Wave-frequency yaw ψ_w now (0 when the waves are off)" causality="local" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 33 -->
     <ScalarVariable name="yaw_accel" valueReference="6" description="Yaw acceleration r&apos; at the current time and inputs" causality="local" variability="continuous">
       <Real unit="rad/s2" displayUnit="deg/s2"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 34 -->
     <ScalarVariable name="total_disturbance" valueReference="7" description="Disturbance w acting now: input plus pulse" causality="local" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
@@ -144,11 +176,13 @@
       <Unknown index="4" dependencies=""/>
       <Unknown index="5" dependencies=""/>
       <Unknown index="6" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4" dependencies="11"/>
-      <Unknown index="5" dependencies="12"/>
+      <Unknown index="4" dependencies="11 25 26 27 28 29 30"/>
+      <Unknown index="5" dependencies="12 25 26 27 28 29"/>
       <Unknown index="6" dependencies="13"/>
+      <Unknown index="31" dependencies="11"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
