@@ -178,14 +178,14 @@ fn turns_hold_the_preset_rate_within_five_percent_without_overshoot() {
     let stored = stored();
     assert_eq!(stored.turns.len(), TURN_CASES.len() * autopilot::LAWS.len() * autopilot::TURN_ANGLES.len());
     for (ship, mode) in TURN_CASES {
-        for angle in [60.0, 90.0] {
-            let (t, _) = turn(ship, mode, 4, angle).unwrap();
+        for (law, angle) in [(2, 60.0), (2, 90.0), (4, 60.0), (4, 90.0)] {
+            let (t, _) = turn(ship, mode, law, angle).unwrap();
             let old = stored
                 .turns
                 .iter()
-                .find(|x| x.ship == ship && x.mode == mode && x.law == 4 && x.angle_deg == angle)
+                .find(|x| x.ship == ship && x.mode == mode && x.law == law && x.angle_deg == angle)
                 .expect("stored turn");
-            let what = format!("{ship:?} mode {mode} law 4 {angle}°");
+            let what = format!("{ship:?} mode {mode} law {law} {angle}°");
             close(t.worst_rate_error.unwrap(), old.worst_rate_error.unwrap(), &what);
             close(t.overshoot_deg, old.overshoot_deg, &what);
             println!(

@@ -203,26 +203,39 @@ mod tests {
 
     #[test]
     fn the_notch_removes_the_wave_frequency_and_passes_the_low_frequency() {
-        let p = params();
-        let w0 = p.wave_filter.peak_frequency;
-        // A slow heading change plus a 2° oscillation at ω₀, with δ = 0: the
-        // model knows nothing of the turn, the bias must take it up.
-        let slow = |t: f64| 0.2 * (1.0 - (-t / 60.0).exp());
-        let slow_rate = |t: f64| 0.2 / 60.0 * (-t / 60.0).exp();
-        let wave = |t: f64| 2.0_f64.to_radians() * (w0 * t).sin();
-        let wave_rate = |t: f64| 2.0_f64.to_radians() * w0 * (w0 * t).cos();
-        let out = run(&p, |t| slow(t) + wave(t), |t| slow_rate(t) + wave_rate(t), 600.0);
-        let tail: Vec<_> = out.iter().filter(|s| s.0 > 300.0).collect();
-        let err = tail.iter().map(|s| (s.1 - slow(s.0)).abs()).fold(0.0, f64::max);
-        let rate = tail.iter().map(|s| s.2.abs()).fold(0.0, f64::max);
-        println!("after 300 s: |ψ̂ − ψ_LF| ≤ {:.4}°, |r̂| ≤ {:.4}°/s", err.to_degrees(), rate.to_degrees());
-        // Of the 2° wave at most 10 % reaches ψ̂, of its 1.6 °/s rate at most 5 %.
-        assert!(err < 0.2_f64.to_radians(), "heading estimate error {err}");
-        assert!(rate < 0.08_f64.to_radians(), "rate estimate {rate}");
-        // Control case: the low-frequency estimate does follow a slow heading.
-        let without = run(&p, slow, slow_rate, 600.0);
-        let last = without.last().unwrap();
-        assert!((last.1 - slow(last.0)).abs() < 1e-3);
+        // (filter, largest share of the wave's heading and of its rate that may
+        // reach ψ̂ and r̂): the start values' narrow notch (ζ_n = 0.3), kept
+        // narrow for the loop's phase on the unstable ship, and the slow
+        // ship's wide one.
+        let start = WaveFilterParams { enabled: true, ..WaveFilterParams::OFF };
+        for (filter, heading_share, rate_share) in [(start, 0.3, 0.12), (WaveFilterParams::SLOW_SHIP, 0.1, 0.03)] {
+            let p = ControllerParams { wave_filter: filter.clone(), ..Default::default() };
+            let w0 = filter.peak_frequency;
+            // A slow heading change plus a 2° oscillation at ω₀, with δ = 0: the
+            // model knows nothing of the turn, the bias must take it up.
+            let slow = |t: f64| 0.2 * (1.0 - (-t / 60.0).exp());
+            let slow_rate = |t: f64| 0.2 / 60.0 * (-t / 60.0).exp();
+            let amplitude = 2.0_f64.to_radians();
+            let wave = |t: f64| amplitude * (w0 * t).sin();
+            let wave_rate = |t: f64| amplitude * w0 * (w0 * t).cos();
+            let out = run(&p, |t| slow(t) + wave(t), |t| slow_rate(t) + wave_rate(t), 900.0);
+            let tail: Vec<_> = out.iter().filter(|s| s.0 > 600.0).collect();
+            let err = tail.iter().map(|s| (s.1 - slow(s.0)).abs()).fold(0.0, f64::max);
+            let rate = tail.iter().map(|s| (s.2 - slow_rate(s.0)).abs()).fold(0.0, f64::max);
+            let (h, r) = (err / amplitude, rate / (amplitude * w0));
+            println!(
+                "ζ_n = {}, ω_o = {}: {:.1} % of the wave heading, {:.1} % of its rate pass",
+                filter.notch_damping,
+                filter.bandwidth,
+                100.0 * h,
+                100.0 * r
+            );
+            assert!(h < heading_share && r < rate_share, "{filter:?}: {h}, {r}");
+            // Control case: without the wave the estimate follows the slow heading.
+            let without = run(&p, slow, slow_rate, 900.0);
+            let last = without.last().unwrap();
+            assert!((last.1 - slow(last.0)).abs() < 1e-3);
+        }
     }
 
     #[test]
