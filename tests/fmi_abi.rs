@@ -392,7 +392,7 @@ fn model_specific_domains_are_refused_with_the_variable_named() {
     assert_refused(i.set_real_by_name("internal_step", 5.0), "range");
     let reference = open("HeadingReference");
     let mut i = reference.instantiate("r", false).unwrap();
-    assert_refused(i.set_integer_by_name("mode", 4), "mode");
+    assert_refused(i.set_integer_by_name("mode", 6), "mode");
     let mariner = open("MarinerShip");
     let mut i = mariner.instantiate("m", false).unwrap();
     assert_refused(i.set_real_by_name("U0", 0.0), "'U0'");

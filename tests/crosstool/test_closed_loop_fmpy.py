@@ -288,7 +288,7 @@ def test_unknown_reference_mode_is_refused():
     try:
         ref.slave.setupExperiment(startTime=0.0)
         ref.slave.enterInitializationMode()
-        refused(ref, lambda: ref.set("mode", 4), "'mode'")
+        refused(ref, lambda: ref.set("mode", 6), "'mode'")
         assert ref.get("mode") == 1
     finally:
         ref.close()
