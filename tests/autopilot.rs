@@ -225,3 +225,26 @@ fn the_turn_radius_example_through_the_fmus_is_the_in_process_run() {
     assert!(worst < 1e-9);
     assert!(turn_meets(&t));
 }
+
+#[test]
+fn the_wave_filter_example_through_the_fmus_is_the_in_process_run() {
+    use helmsman::master::{FmuCache, System};
+    use helmsman::scenario::Scenario;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/nomoto-waves.toml");
+    let scenario = Scenario::from_file(std::path::Path::new(path)).unwrap();
+    let mut cache = FmuCache::new(helmsman::fmus::dir());
+    let mut sys = System::new(&scenario, &mut cache, &[]).unwrap();
+    let heading = sys.columns().iter().position(|c| c == "heading").expect("a heading column");
+    let rudder = sys.columns().iter().position(|c| c == "rudder_angle").expect("a rudder column");
+    let mut rows = Vec::new();
+    sys.run(&[], |_, row| rows.push((row[heading], row[rudder]))).unwrap();
+    let (_, samples) = autopilot::wave_run(Ship::Nomoto, 2, true, 1);
+    assert_eq!(rows.len(), samples.len());
+    let worst = rows
+        .iter()
+        .zip(&samples)
+        .map(|(a, s)| (a.0 - s.measured_heading).abs().max((a.1 - s.rudder_angle).abs()))
+        .fold(0.0, f64::max);
+    println!("waves + filter through the FMUs vs in-process: max difference {worst:e} rad");
+    assert!(worst < 1e-9);
+}
