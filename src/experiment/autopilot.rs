@@ -609,6 +609,12 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
         );
     }
     for ship in [Ship::Nomoto, Ship::Mariner] {
+        let laws: Vec<String> =
+            r.waves.iter().filter(|w| w.ship == ship && wave_row_meets(w)).map(|w| w.law.to_string()).collect();
+        let laws = if laws.is_empty() { "none".to_string() } else { laws.join(", ") };
+        let _ = writeln!(o, "\n{}: the wave filter meets the criterion with law(s) {laws}.", ship_label(ship));
+    }
+    for ship in [Ship::Nomoto, Ship::Mariner] {
         let _ = writeln!(o, "\n![waves, {}]({figures}/waves-{}.svg)", ship_label(ship), stem(ship));
     }
     let _ = writeln!(o);
@@ -652,6 +658,25 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
             } else {
                 "**no**"
             }
+        );
+    }
+    for (ship, mode) in TURN_CASES {
+        let with_steady: Vec<&Turn> =
+            r.turns.iter().filter(|t| t.ship == ship && t.mode == mode && t.worst_rate_error.is_some()).collect();
+        let meeting: Vec<&&Turn> = with_steady.iter().filter(|t| turn_meets(t)).collect();
+        let worst = meeting.iter().filter_map(|t| t.worst_rate_error).fold(0.0, f64::max);
+        let overshoot = meeting.iter().map(|t| t.overshoot_deg).fold(0.0, f64::max);
+        let laws: std::collections::BTreeSet<i32> = meeting.iter().map(|t| t.law).collect();
+        let _ = writeln!(
+            o,
+            "\n{} mode {mode}: {} of {} turns with a steady part meet the criterion (laws {:?}); among them the largest \
+             steady rate-of-turn error is {:.2} % and the largest overshoot {:.2}°.",
+            ship_label(ship),
+            meeting.len(),
+            with_steady.len(),
+            laws,
+            100.0 * worst,
+            overshoot
         );
     }
     let _ = writeln!(o, "\n![turns]({figures}/turns.svg)\n");
