@@ -11,6 +11,7 @@
 //! [`ExperimentOptions`]); `report` writes the Markdown, the JSON and the
 //! figures. The command line lives in the binary.
 
+pub mod autopilot;
 mod report;
 pub mod start_values;
 
@@ -61,6 +62,8 @@ pub struct Studies {
     pub results: Results,
     /// Each course change with its samples.
     pub course_runs: Vec<(CourseChange, Vec<Sample>)>,
+    /// The runs of the wave and turn studies the figures show.
+    pub autopilot_runs: autopilot::AutopilotRuns,
 }
 
 /// The two ships of the course-change study.
@@ -210,6 +213,9 @@ pub struct Results {
     pub pso: Vec<PsoRerun>,
     /// Every law at its start values: the Monte Carlo and the steering-gear study.
     pub start_values: start_values::StartValueStudy,
+    /// Wave filter and turns by rate and radius (issue 16).
+    #[serde(default)]
+    pub autopilot: autopilot::AutopilotResults,
 }
 
 /// The controller of `law` on `ship`, clamped at the gear's 35°: laws 1–3
@@ -522,7 +528,17 @@ pub fn compute(opts: &ExperimentOptions, mut progress: impl FnMut(&str)) -> Resu
             opts.seed,
         )?,
     ];
-    let results =
-        Results { seed: opts.seed, course_changes, mismatches: cases, monte_carlo, landscapes, pso, start_values };
-    Ok(Studies { results, course_runs })
+    progress("waves and turns");
+    let (autopilot, autopilot_runs) = autopilot::compute(opts.seed);
+    let results = Results {
+        seed: opts.seed,
+        course_changes,
+        mismatches: cases,
+        monte_carlo,
+        landscapes,
+        pso,
+        start_values,
+        autopilot,
+    };
+    Ok(Studies { results, course_runs, autopilot_runs })
 }

@@ -58,7 +58,16 @@ const FEEDTHROUGH_AND_PARAMETERS: &[u32] = &[
     LAW4_SVM_DICTIONARY,
     OFF_HEADING_LIMIT,
     OFF_HEADING_DELAY,
+    WAVE_FILTER_ENABLED,
+    WAVE_FILTER_PEAK_FREQUENCY,
+    WAVE_FILTER_DAMPING,
+    WAVE_FILTER_NOTCH_DAMPING,
+    WAVE_FILTER_BANDWIDTH,
+    WAVE_FILTER_RATE_GAIN,
 ];
+/// What the wave filter's estimates depend on: the first sample starts the
+/// observer at the measurements.
+const MEASUREMENTS: &[u32] = &[HEADING, YAW_RATE, RUDDER_ANGLE];
 
 const fn input(name: &'static str, vr: u32, description: &'static str, unit: fmi2::Unit) -> V {
     V::real(name, vr, description).input().unit(unit).start(0.0)
@@ -234,6 +243,36 @@ fmi2::fmu_variables! {
     LAW4_SVM_DICTIONARY = 88: boolean("law4_svm_dictionary", "Law 4: support vectors, true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s], false = x(k−1), x(k−2) (eq. 48)")
         .parameter().bool_start(P.law4_svm_dictionary)
         => field(m.controller.params.law4_svm_dictionary);
+    WAVE_FILTER_ENABLED = 90: boolean("wave_filter_enabled", "Wave filter: the law acts on the low-frequency heading and yaw rate estimated from the measured ones (passive observer after Fossen & Strand 1999)")
+        .parameter().bool_start(P.wave_filter.enabled)
+        => field(m.controller.params.wave_filter.enabled);
+    WAVE_FILTER_PEAK_FREQUENCY = 91: real("wave_filter_peak_frequency", "Wave filter: peak frequency ω₀ of its wave model (the notch), > wave_filter_bandwidth")
+        .parameter().unit(units::PER_S).start(P.wave_filter.peak_frequency).positive()
+        => field(m.controller.params.wave_filter.peak_frequency);
+    WAVE_FILTER_DAMPING = 92: real("wave_filter_damping", "Wave filter: relative damping λ of its wave model, > 0")
+        .parameter().start(P.wave_filter.damping).positive()
+        => field(m.controller.params.wave_filter.damping);
+    WAVE_FILTER_NOTCH_DAMPING = 93: real("wave_filter_notch_damping", "Wave filter: relative damping ζ_n of the notch, > wave_filter_damping")
+        .parameter().start(P.wave_filter.notch_damping).positive()
+        => field(m.controller.params.wave_filter.notch_damping);
+    WAVE_FILTER_BANDWIDTH = 94: real("wave_filter_bandwidth", "Wave filter: bandwidth ω_o of the low-frequency estimate (triple pole of the heading, rate and bias errors), < wave_filter_peak_frequency")
+        .parameter().unit(units::PER_S).start(P.wave_filter.bandwidth).positive()
+        => field(m.controller.params.wave_filter.bandwidth);
+    WAVE_FILTER_RATE_GAIN = 95: real("wave_filter_rate_gain", "Wave filter: gain l_r of the correction of r̂ from the measured yaw rate, ≥ 0")
+        .parameter().unit(units::PER_S).start(P.wave_filter.rate_gain).min(0.0)
+        => field(m.controller.params.wave_filter.rate_gain);
+    HEADING_ESTIMATE = 96: real via feedthrough("heading_estimate", "Wave filter: estimated low-frequency heading ψ̂ the law acts on (the measured heading when the filter is off)", MEASUREMENTS)
+        .unit(units::RAD)
+        => get(m.estimate()[2]);
+    YAW_RATE_ESTIMATE = 97: real via feedthrough("yaw_rate_estimate", "Wave filter: estimated low-frequency yaw rate r̂ the law acts on (the measured yaw rate when off)", MEASUREMENTS)
+        .unit(units::RAD_PER_S)
+        => get(m.estimate()[3]);
+    WAVE_HEADING_ESTIMATE = 98: real via feedthrough("wave_heading_estimate", "Wave filter: estimated wave-frequency yaw ψ̂_w (0 when off)", MEASUREMENTS)
+        .unit(units::RAD)
+        => get(m.estimate()[1]);
+    YAW_BIAS_ESTIMATE = 99: real via feedthrough("yaw_bias_estimate", "Wave filter: estimated bias b̂ of T·r' + b = K·δ (the yaw damping, model error and slow disturbances; 0 when off)", MEASUREMENTS)
+        .unit(units::RAD_PER_S)
+        => get(m.estimate()[4]);
 }
 
 /// CourseController as an FMU: the controller, its held inputs, and the
@@ -258,6 +297,16 @@ impl CourseControllerFmu {
     fn indications(&mut self) -> Indications {
         let rudder_command = self.outputs().rudder_command;
         self.alarms.indications(&self.controller.params, &self.inputs, rudder_command)
+    }
+
+    /// The wave filter's [ξ̂₁, ξ̂₂, ψ̂, r̂, b̂] at this sample; the measurements
+    /// (no wave, no bias) when it is off.
+    fn estimate(&self) -> [f64; 5] {
+        if self.controller.params.wave_filter.enabled {
+            self.controller.wave_estimate(&self.inputs)
+        } else {
+            [0.0, 0.0, self.inputs.heading, self.inputs.yaw_rate, 0.0]
+        }
     }
 }
 

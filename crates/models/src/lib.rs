@@ -25,6 +25,7 @@ pub mod nomoto;
 pub mod nomoto2;
 pub mod reference;
 pub mod units;
+pub mod waves;
 
 pub use closed_loop::{
     ClosedLoopScenario, DIVERGED_RUDDER_COMMAND, Metrics, MetricsAccumulator, Plant, Sample, simulate,
@@ -32,11 +33,13 @@ pub use closed_loop::{
 };
 pub use controller::{
     AlarmState, ControllerInputs, ControllerOutputs, ControllerParams, CourseController, Indications, Law,
+    WaveFilterParams,
 };
 pub use mariner::{MarinerParams, MarinerShip};
 pub use nomoto::{NomotoParams, NomotoShip};
 pub use nomoto2::{Nomoto2Params, Nomoto2Ship};
 pub use reference::{FilterLimits, HeadingReference, ReferenceMode, ReferenceParams};
+pub use waves::{InSeaway, WaveParams, Waves};
 
 /// Number N of communication steps of `step` from `start` to `stop`, with
 /// samples at start + k·step, k = 0..=N: the one rule of the in-process
