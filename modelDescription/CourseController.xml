@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{f9a6674a-828b-5051-833f-1776f3d1ff1e}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{3158ae55-b501-5f01-9478-927e64165280}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -107,7 +107,7 @@
       <Real unit="1/s" start="0.1"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="lambda1" valueReference="21" description="λ1, gain of the ζ channel (eq. 30)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="lambda1" valueReference="21" description="λ1, gain of the ζ channel (eq. 30), laws 1 and 3 (law 4: law4_lambda1)" causality="parameter" variability="tunable" initial="exact">
       <Real start="2"/>
     </ScalarVariable>
     <!-- index 20 -->
@@ -119,7 +119,7 @@
       <Real start="0.4356"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="eps1" valueReference="24" description="ε1, learning rate of the tuning law (eq. 33)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="eps1" valueReference="24" description="ε1, learning rate of the tuning law (eq. 33), laws 1 and 3 (law 4: law4_eps1)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.1"/>
     </ScalarVariable>
     <!-- index 23 -->
@@ -135,7 +135,7 @@
       <Real unit="s" start="50"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="mu1" valueReference="28" description="μ1, L2-gain attenuation level (eq. 51), &gt; 0" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="mu1" valueReference="28" description="μ1, L2-gain attenuation level (eq. 51), &gt; 0, laws 1 and 3 (law 4: law4_mu1)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.25"/>
     </ScalarVariable>
     <!-- index 27 -->
@@ -183,7 +183,7 @@
       <Integer min="1" max="4" start="1"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="svm_dictionary" valueReference="44" description="Support vectors: false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="svm_dictionary" valueReference="44" description="Support vectors of laws 1 and 3 (law 4: law4_svm_dictionary): false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 39 -->
@@ -239,42 +239,78 @@
       <Real start="0.35"/>
     </ScalarVariable>
     <!-- index 52 -->
+    <ScalarVariable name="rudder_limit_commanded" valueReference="80" description="Indication: |rudder_command| &gt;= command_limit (the command is clamped, or asks for the stop)" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="rudder_limit_reached" valueReference="81" description="Indication: measured |rudder_angle| &gt;= 0.999·command_limit" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="off_heading_alarm" valueReference="82" description="Alarm: |heading_desired − heading| &gt; off_heading_limit at every sample for at least off_heading_delay" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="off_heading_limit" valueReference="83" description="Heading error beyond which the off-heading alarm counts, &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" start="0.08726646259971647"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="off_heading_delay" valueReference="84" description="Time the heading error must stay beyond off_heading_limit before the alarm" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" min="0" start="30"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="law4_lambda1" valueReference="85" description="Law 4: λ1 of its yaw-rate stage, c2 = λ1·T + 1/(4μ1²) (C5)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="law4_mu1" valueReference="86" description="Law 4: L2-gain attenuation level μ1 (C11), &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real min="0" start="2"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="law4_eps1" valueReference="87" description="Law 4: learning rate ε1 of its tuning law (C12)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="3"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="law4_svm_dictionary" valueReference="88" description="Law 4: support vectors, true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s], false = x(k−1), x(k−2) (eq. 48)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 61 -->
     <ScalarVariable name="wave_filter_enabled" valueReference="90" description="Wave filter: the law acts on the low-frequency heading and yaw rate estimated from the measured ones (passive observer after Fossen &amp; Strand 1999)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 62 -->
     <ScalarVariable name="wave_filter_peak_frequency" valueReference="91" description="Wave filter: peak frequency ω₀ of its wave model (the notch), &gt; wave_filter_bandwidth" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="0.8"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 63 -->
     <ScalarVariable name="wave_filter_damping" valueReference="92" description="Wave filter: relative damping λ of its wave model, &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.1"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 64 -->
     <ScalarVariable name="wave_filter_notch_damping" valueReference="93" description="Wave filter: relative damping ζ_n of the notch, &gt; wave_filter_damping" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.3"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 65 -->
     <ScalarVariable name="wave_filter_bandwidth" valueReference="94" description="Wave filter: bandwidth ω_o of the low-frequency estimate (triple pole of the heading, rate and bias errors), &lt; wave_filter_peak_frequency" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="0.2"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 66 -->
     <ScalarVariable name="wave_filter_rate_gain" valueReference="95" description="Wave filter: gain l_r of the correction of r̂ from the measured yaw rate, ≥ 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="0.1"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 67 -->
     <ScalarVariable name="heading_estimate" valueReference="96" description="Wave filter: estimated low-frequency heading ψ̂ the law acts on (the measured heading when the filter is off)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 68 -->
     <ScalarVariable name="yaw_rate_estimate" valueReference="97" description="Wave filter: estimated low-frequency yaw rate r̂ the law acts on (the measured yaw rate when off)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 69 -->
     <ScalarVariable name="wave_heading_estimate" valueReference="98" description="Wave filter: estimated wave-frequency yaw ψ̂_w (0 when off)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 61 -->
+    <!-- index 70 -->
     <ScalarVariable name="yaw_bias_estimate" valueReference="99" description="Wave filter: estimated bias b̂ of T·r&apos; + b = K·δ (the yaw damping, model error and slow disturbances; 0 when off)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
@@ -297,32 +333,38 @@
       <Unknown index="42" dependencies="2 3 4 5 6 7"/>
       <Unknown index="43" dependencies="2 3 4 5 6 7"/>
       <Unknown index="44" dependencies="2 3 4 5 6 7"/>
-      <Unknown index="58" dependencies="5 6 7"/>
-      <Unknown index="59" dependencies="5 6 7"/>
-      <Unknown index="60" dependencies="5 6 7"/>
-      <Unknown index="61" dependencies="5 6 7"/>
+      <Unknown index="52" dependencies="2 3 4 5 6 7"/>
+      <Unknown index="53" dependencies="7"/>
+      <Unknown index="54" dependencies="2 5"/>
+      <Unknown index="67" dependencies="5 6 7"/>
+      <Unknown index="68" dependencies="5 6 7"/>
+      <Unknown index="69" dependencies="5 6 7"/>
+      <Unknown index="70" dependencies="5 6 7"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="8" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="14" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="15" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="16" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="17" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="39" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="40" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="41" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="42" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="43" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="44" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="58" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="59" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="60" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
-      <Unknown index="61" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 52 53 54 55 56 57"/>
+      <Unknown index="13" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="14" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="15" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="16" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="17" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="39" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="40" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="41" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="42" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="43" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="44" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="52" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="53" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="54" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="67" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="68" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="69" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
+      <Unknown index="70" dependencies="2 3 4 5 6 7 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 45 46 47 48 49 50 51 55 56 57 58 59 60 61 62 63 64 65 66"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="HeadingReference" instantiationToken="{a2944d32-4b82-5b94-9751-cc87d95727ab}" description="Desired heading with consistent yaw rate and acceleration: harmonic or a filtered course change" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="HeadingReference" instantiationToken="{7486b46c-3cb4-56fd-9ade-762c56aa62d2}" description="Desired heading with consistent yaw rate and acceleration: harmonic or a filtered course change" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="HeadingReference" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -22,6 +22,13 @@
     </Unit>
     <Unit name="s2/rad2">
       <BaseUnit s="2" rad="-2"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit s="-1" m="1"/>
+      <DisplayUnit name="kn" factor="1.9438444924406046"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -47,7 +54,7 @@
     <Float64 name="max_yaw_rate" valueReference="16" description="Mode 2: limit of |r_d|, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="rad/s" displayUnit="deg/s" min="0" start="0.017453292519943295"/>
     <Float64 name="max_yaw_accel" valueReference="17" description="Mode 2: limit of |a_d|, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="rad/s2" displayUnit="deg/s2" min="0" start="0.003490658503988659"/>
     <Float64 name="heading_start" valueReference="18" description="Mode 2: initial ψ_d" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0"/>
-    <Int32 name="mode" valueReference="10" description="1 = harmonic (paper scenario), 2 = setpoint through the reference filter, 3 = as 2 with limits from the ship and steering gear" causality="parameter" variability="fixed" initial="exact" min="1" max="3" start="1"/>
+    <Int32 name="mode" valueReference="10" description="1 = harmonic (paper scenario), 2 = setpoint through the reference filter, 3 = as 2 with limits from the ship and steering gear, 4 = turn to the setpoint at the preset rate_of_turn, 5 = turn at the preset turn_radius (rate = speed/turn_radius)" causality="parameter" variability="fixed" initial="exact" min="1" max="5" start="1"/>
     <Float64 name="ship_K" valueReference="20" description="Mode 3: the ship&apos;s rudder gain K (only |K| matters), ≠ 0" causality="parameter" variability="fixed" initial="exact" unit="1/s" start="-0.95"/>
     <Float64 name="ship_T" valueReference="21" description="Mode 3: the ship&apos;s time constant T, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" start="10.31"/>
     <Float64 name="ship_alpha" valueReference="22" description="Mode 3: the ship&apos;s cubic coefficient α, ≥ 0" causality="parameter" variability="fixed" initial="exact" unit="s2/rad2" min="0" start="81.75"/>
@@ -57,16 +64,22 @@
     <Float64 name="limit_yaw_rate" valueReference="30" description="Rate limit r_max in force (mode 3: eq. R1)" causality="calculatedParameter" variability="fixed" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
     <Float64 name="limit_yaw_accel" valueReference="31" description="Acceleration limit a_max in force (mode 3: eq. R2)" causality="calculatedParameter" variability="fixed" initial="calculated" unit="rad/s2" displayUnit="deg/s2"/>
     <Float64 name="limit_yaw_jerk" valueReference="32" description="Jerk limit j_max in force (mode 3: eq. R3; else 1e300, none)" causality="calculatedParameter" variability="fixed" initial="calculated"/>
+    <Float64 name="speed" valueReference="40" description="Mode 5: the ship&apos;s speed U over ground, e.g. MarinerShip&apos;s speed output (rate of turn U/turn_radius)" causality="input" variability="continuous" unit="m/s" displayUnit="kn" min="0" start="0"/>
+    <Float64 name="rate_of_turn" valueReference="41" description="Mode 4: preset rate of turn of a course change, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="rad/s" displayUnit="deg/s" min="0" start="0.008726646259971648"/>
+    <Float64 name="turn_radius" valueReference="42" description="Mode 5: preset turning radius R of a course change, &gt; 0" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" start="1000"/>
+    <Float64 name="preset_rate_of_turn" valueReference="43" description="Rate of turn in force: mode 4 rate_of_turn, mode 5 speed/turn_radius, else 0" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>
     <Output valueReference="3" dependencies=""/>
     <Output valueReference="4" dependencies=""/>
+    <Output valueReference="43" dependencies="40"/>
     <InitialUnknown valueReference="2" dependencies="10 11 12 13 18"/>
     <InitialUnknown valueReference="3" dependencies="10 11 12 13 18"/>
     <InitialUnknown valueReference="4" dependencies="10 11 12 13 18"/>
-    <InitialUnknown valueReference="30" dependencies="10 16 17 20 21 22 23 24 25"/>
-    <InitialUnknown valueReference="31" dependencies="10 16 17 20 21 22 23 24 25"/>
-    <InitialUnknown valueReference="32" dependencies="10 16 17 20 21 22 23 24 25"/>
+    <InitialUnknown valueReference="30" dependencies="10 16 17 20 21 22 23 24 25 41"/>
+    <InitialUnknown valueReference="31" dependencies="10 16 17 20 21 22 23 24 25 41"/>
+    <InitialUnknown valueReference="32" dependencies="10 16 17 20 21 22 23 24 25 41"/>
+    <InitialUnknown valueReference="43" dependencies="10 40 41 42"/>
   </ModelStructure>
 </fmiModelDescription>
