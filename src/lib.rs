@@ -8,6 +8,7 @@
 pub mod bench;
 pub mod experiment;
 pub mod identify;
+pub mod isolate;
 pub mod master;
 pub mod plot;
 pub mod pso;

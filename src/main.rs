@@ -42,6 +42,9 @@ enum Command {
     Bench(BenchArgs),
     /// Run the studies beyond the paper (law 4, SVM dictionary, Monte Carlo, PSO landscape); write EXPERIMENTS.md.
     Experiment(cli::experiment::ExperimentArgs),
+    /// Serve one FMU instance to a master over stdin/stdout (what `isolate` runs).
+    #[command(name = "serve-fmu", hide = true)]
+    ServeFmu(cli::isolate::ServeArgs),
 }
 
 #[derive(Args)]
@@ -116,6 +119,8 @@ struct ScenarioArgs {
     /// Coupling at communication points.
     #[arg(long, value_enum)]
     coupling: Option<CouplingArg>,
+    #[command(flatten)]
+    isolate: cli::isolate::IsolateArgs,
 }
 
 #[derive(Args)]
@@ -196,6 +201,7 @@ fn main() -> ExitCode {
         Command::Identify(a) => cli::identify::run(a, &fmu_dir),
         Command::Experiment(a) => cli::experiment::run(a),
         Command::Bench(a) => bench(a, &fmu_dir),
+        Command::ServeFmu(a) => cli::isolate::serve(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -287,7 +293,8 @@ impl Trace {
 
 fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
     let s = &a.scenario;
-    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
+    let mut scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
+    s.isolate.apply(&mut scenario)?;
     let mut cache = FmuCache::new(fmu_dir);
     let mut sys = System::new(&scenario, &mut cache, &a.record)?;
     let columns = sys.columns().to_vec();
@@ -356,7 +363,8 @@ fn simulate(a: SimulateArgs, fmu_dir: &Path) -> Result<()> {
 
 fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
     let s = &a.scenario;
-    let scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
+    let mut scenario = load_scenario(s.scenario.as_deref(), s.law, &s.set, s.coupling, fmu_dir)?;
+    s.isolate.apply(&mut scenario)?;
     let params = if a.params.is_empty() {
         let ctl = scenario
             .instance_of("CourseController")

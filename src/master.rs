@@ -10,9 +10,10 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2::import::{Causality, Fmu, Instance, VarKind};
+use fmi2::import::{Causality, Fmu, VarKind};
 use models::{Metrics, MetricsAccumulator, Sample};
 
+use crate::isolate::{MemberFailure, Unit, UnitError};
 use crate::scenario::{Coupling, Scenario, Value};
 
 /// Where the project's FMUs are looked up by model identifier: `HELMSMAN_FMU_DIR`
@@ -96,7 +97,12 @@ enum Base {
 /// One FMU instance of the system, with its scenario name for messages.
 struct Member {
     name: String,
-    instance: Instance,
+    instance: Unit,
+}
+
+/// A failed call, keeping its kind (refused, fatal, crash, timeout) for campaigns.
+fn fail(context: String, error: UnitError) -> anyhow::Error {
+    anyhow::Error::new(MemberFailure { context, error })
 }
 
 /// One batched read of several outputs of one instance into value slots.
@@ -225,8 +231,7 @@ impl System {
         let mut members = Vec::new();
         for entry in &scenario.fmus {
             let fmu = cache.get(&entry.fmu, scenario.base_dir.as_deref())?;
-            let instance = fmu
-                .instantiate(&entry.name, false)
+            let instance = Unit::new(&fmu, &entry.name, entry.isolate, entry.timeout())
                 .with_context(|| format!("cannot instantiate '{}' ({})", entry.name, entry.fmu))?;
             members.push(Member { name: entry.name.clone(), instance });
         }
@@ -343,7 +348,7 @@ impl System {
             Base::Integer => inst.set_integer(&[t.vr], &[value.as_f64() as i32]),
             Base::Boolean => inst.set_boolean(&[t.vr], &[value.as_f64() != 0.0]),
         };
-        r.map(|_| ()).map_err(|e| anyhow!("cannot set '{name}' = {}: {e}", value.as_f64()))
+        r.map(|_| ()).map_err(|e| fail(format!("cannot set '{name}' = {}", value.as_f64()), e))
     }
 
     /// Splits the connections into dependency levels: a connection from an output
@@ -431,7 +436,7 @@ impl System {
     fn read(members: &mut [Member], values: &mut [f64], reads: &mut [ReadBatch]) -> Result<()> {
         for r in reads {
             let u = &mut members[r.member];
-            u.instance.get_real(&r.vrs, &mut r.buf).map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+            u.instance.get_real(&r.vrs, &mut r.buf).map_err(|e| fail(format!("instance '{}'", u.name), e))?;
             for (slot, v) in r.slots.iter().zip(&r.buf) {
                 values[*slot] = *v;
             }
@@ -445,7 +450,7 @@ impl System {
                 *b = values[*slot];
             }
             let u = &mut members[w.member];
-            u.instance.set_real(&w.vrs, &w.buf).map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+            u.instance.set_real(&w.vrs, &w.buf).map_err(|e| fail(format!("instance '{}'", u.name), e))?;
         }
         Ok(())
     }
@@ -467,7 +472,7 @@ impl System {
         let n = sim.steps()?;
         if self.runs > 0 {
             for u in &mut self.members {
-                u.instance.reset().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+                u.instance.reset().map_err(|e| fail(format!("instance '{}'", u.name), e))?;
             }
         }
         self.runs += 1;
@@ -475,8 +480,8 @@ impl System {
             let name = &u.name;
             u.instance
                 .setup_experiment(None, sim.start, Some(sim.stop))
-                .map_err(|e| anyhow!("instance '{name}': {e}"))?;
-            u.instance.enter_initialization_mode().map_err(|e| anyhow!("instance '{name}': {e}"))?;
+                .map_err(|e| fail(format!("instance '{name}'"), e))?;
+            u.instance.enter_initialization_mode().map_err(|e| fail(format!("instance '{name}'"), e))?;
         }
         let params = std::mem::take(&mut self.parameters);
         let applied = params.iter().try_for_each(|(t, v, name)| self.apply(*t, *v, name));
@@ -488,7 +493,7 @@ impl System {
             self.apply(*t, *v, &name)?;
         }
         for u in &mut self.members {
-            u.instance.exit_initialization_mode().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+            u.instance.exit_initialization_mode().map_err(|e| fail(format!("instance '{}'", u.name), e))?;
         }
         if sim.coupling == Coupling::Jacobi {
             // Settle the connections at t0 as libcosim does (one sweep per FMU),
@@ -522,11 +527,11 @@ impl System {
             for u in &mut self.members {
                 u.instance
                     .do_step(t, sim.step, true)
-                    .map_err(|e| anyhow!("instance '{}' at t = {t} s: {e}", u.name))?;
+                    .map_err(|e| fail(format!("instance '{}' at t = {t} s", u.name), e))?;
             }
         }
         for u in &mut self.members {
-            u.instance.terminate().map_err(|e| anyhow!("instance '{}': {e}", u.name))?;
+            u.instance.terminate().map_err(|e| fail(format!("instance '{}'", u.name), e))?;
         }
         Ok(metrics.finish())
     }

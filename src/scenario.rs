@@ -92,6 +92,27 @@ pub struct FmuEntry {
     /// A model identifier of the project's FMUs (`NomotoShip`) or a path to a
     /// `.fmu` (relative to the scenario file).
     pub fmu: String,
+    /// Run this instance in a child process (`helmsman serve-fmu`), so that a
+    /// crash, abort or hang of its FMU fails one co-simulation, not the master.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub isolate: bool,
+    /// Wall-clock limit of each FMI call of this instance, in seconds: an
+    /// isolated instance is killed when it passes it; an in-process one can
+    /// only be reported (a warning while it runs, an error when it returns).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub timeout_s: Option<f64>,
+}
+
+impl FmuEntry {
+    /// An in-process entry without a time limit.
+    pub fn new(name: impl Into<String>, fmu: impl Into<String>) -> FmuEntry {
+        FmuEntry { name: name.into(), fmu: fmu.into(), isolate: false, timeout_s: None }
+    }
+
+    /// The per-call limit, if any.
+    pub fn timeout(&self) -> Option<std::time::Duration> {
+        self.timeout_s.map(std::time::Duration::from_secs_f64)
+    }
 }
 
 /// One connection of an output to an input.
@@ -219,7 +240,7 @@ impl Scenario {
     /// The paper scenario of SPEC §4: NomotoShip, CourseController and
     /// HeadingReference with their default values, connected as in SPEC §8.
     pub fn paper() -> Scenario {
-        let fmu = |name: &str, id: &str| FmuEntry { name: name.into(), fmu: id.into() };
+        let fmu = FmuEntry::new;
         let c = |from: &str, to: &str| Connection { from: from.into(), to: to.into() };
         Scenario {
             simulation: Simulation::default(),
@@ -279,6 +300,11 @@ impl Scenario {
             }
             if self.fmus[..i].iter().any(|g| g.name == f.name) {
                 bail!("FMU instance name '{}' is used twice", f.name);
+            }
+            if let Some(t) = f.timeout_s
+                && !(t.is_finite() && t > 0.0 && t <= 1e9)
+            {
+                bail!("timeout_s of instance '{}' must be a number of seconds > 0, got {t}", f.name);
             }
         }
         let refs = self.connections.iter().flat_map(|c| [&c.from, &c.to]);

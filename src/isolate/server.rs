@@ -1,0 +1,119 @@
+//! `helmsman serve-fmu`: the child side. Loads one FMU, instantiates it and
+//! answers the master's requests on stdin/stdout until stdin closes. Whatever
+//! the FMU does to this process (a signal, an abort, a hang) the master sees
+//! as a dead or silent pipe, never in its own address space.
+
+use std::io::{self, BufReader, BufWriter, Write};
+use std::path::Path;
+
+use fmi2::import::{CallError, Fmi2Ok, Fmu, Instance};
+
+use super::protocol::{self, KIND_ERROR, KIND_OK, KIND_STARTUP, KIND_WARNING, MAGIC, Op, Reader};
+
+/// Serves the FMU at `path` (an archive or an unpacked folder) as instance
+/// `name` until the master closes stdin. Returns an error only for a broken
+/// pipe or a malformed request (the master is gone or not ours).
+pub fn serve(path: &Path, name: &str) -> io::Result<()> {
+    let mut input = BufReader::with_capacity(1 << 16, io::stdin().lock());
+    let mut output = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+    let mut out = Vec::with_capacity(1 << 12);
+    let started = Fmu::open(path).map_err(|e| e.to_string()).and_then(|fmu| {
+        let inst = fmu.instantiate(name, false).map_err(|e| e.to_string())?;
+        Ok((fmu, inst))
+    });
+    let (_fmu, mut inst) = match started {
+        Ok(x) => x,
+        Err(message) => {
+            protocol::frame(&mut out, &[MAGIC, KIND_STARTUP], |o| protocol::put_str(o, &message));
+            return protocol::send(&mut output, &out);
+        }
+    };
+    protocol::frame(&mut out, &[MAGIC, KIND_OK], |_| {});
+    protocol::send(&mut output, &out)?;
+
+    let mut head = [0u8; 1];
+    let mut payload = Vec::with_capacity(1 << 12);
+    let mut values = Vec::new();
+    loop {
+        // Answers go out when no request is waiting: the master's pipelined
+        // calls (sets, steps) cost one write for the lot.
+        if input.buffer().is_empty() {
+            output.flush()?;
+        }
+        if !protocol::read_frame(&mut input, &mut head, &mut payload)? {
+            return Ok(());
+        }
+        let op = Op::from_byte(head[0])
+            .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidData, format!("unknown request {}", head[0])))?;
+        out.clear();
+        let result = call(&mut inst, op, &payload, &mut values)?;
+        match result {
+            Ok(status) => {
+                let kind = if status == Fmi2Ok::Warning { KIND_WARNING } else { KIND_OK };
+                protocol::frame(&mut out, &[MAGIC, kind], |o| {
+                    for v in &values {
+                        o.extend_from_slice(&v.to_bits().to_le_bytes());
+                    }
+                });
+            }
+            Err(e) => protocol::frame(&mut out, &[MAGIC, KIND_ERROR], |o| {
+                o.extend_from_slice(&(e.status as i32).to_le_bytes());
+                o.push(u8::from(e.refused));
+                o.extend_from_slice(&(e.messages.len() as u32).to_le_bytes());
+                for m in &e.messages {
+                    protocol::put_str(o, m);
+                }
+            }),
+        }
+        output.write_all(&out)?;
+    }
+}
+
+/// Decodes one request and makes the call; `values` receives what
+/// `fmi2GetReal` read (and is emptied for every other call).
+fn call(inst: &mut Instance, op: Op, payload: &[u8], values: &mut Vec<f64>) -> io::Result<Result<Fmi2Ok, CallError>> {
+    values.clear();
+    let mut r = Reader::new(payload);
+    let vrs = |r: &mut Reader| -> io::Result<Vec<u32>> {
+        let n = r.count(4)?;
+        (0..n).map(|_| r.u32()).collect()
+    };
+    Ok(match op {
+        Op::SetupExperiment => {
+            let (tf, tol, start, sf, stop) = (r.u8()?, r.f64()?, r.f64()?, r.u8()?, r.f64()?);
+            inst.setup_experiment((tf != 0).then_some(tol), start, (sf != 0).then_some(stop))
+        }
+        Op::EnterInitializationMode => inst.enter_initialization_mode(),
+        Op::ExitInitializationMode => inst.exit_initialization_mode(),
+        Op::Terminate => inst.terminate(),
+        Op::Reset => inst.reset(),
+        Op::DoStep => {
+            let (t, h, flag) = (r.f64()?, r.f64()?, r.u8()?);
+            inst.do_step(t, h, flag != 0)
+        }
+        Op::GetReal => {
+            let vr = vrs(&mut r)?;
+            values.resize(vr.len(), 0.0);
+            let res = inst.get_real(&vr, values);
+            if res.is_err() {
+                values.clear();
+            }
+            res
+        }
+        Op::SetReal => {
+            let vr = vrs(&mut r)?;
+            let v: Vec<f64> = (0..vr.len()).map(|_| r.f64()).collect::<io::Result<_>>()?;
+            inst.set_real(&vr, &v)
+        }
+        Op::SetInteger => {
+            let vr = vrs(&mut r)?;
+            let v: Vec<i32> = (0..vr.len()).map(|_| r.i32()).collect::<io::Result<_>>()?;
+            inst.set_integer(&vr, &v)
+        }
+        Op::SetBoolean => {
+            let vr = vrs(&mut r)?;
+            let v: Vec<bool> = (0..vr.len()).map(|_| r.u8().map(|b| b != 0)).collect::<io::Result<_>>()?;
+            inst.set_boolean(&vr, &v)
+        }
+    })
+}
