@@ -6,6 +6,7 @@
 //! ([`plot`]); the `helmsman` binary is its command line.
 
 pub mod bench;
+pub mod campaign;
 pub mod experiment;
 pub mod identify;
 pub mod isolate;

@@ -12,7 +12,7 @@ use helmsman::master::{FmuCache, System, check_variable, default_fmu_dir};
 use helmsman::plot::{self, Panel, Series};
 use helmsman::pso::PsoOptions;
 use helmsman::scenario::{Coupling, Scenario, Value};
-use helmsman::tune::{Fitness, Param, TuneSettings, tune};
+use helmsman::tune::{Fitness, Param, TuneSettings, tune_campaign};
 use models::Metrics;
 use models::units::RAD_TO_DEG;
 
@@ -169,6 +169,8 @@ struct TuneArgs {
     /// Write the convergence plot (the paper's Fig. 2) as SVG here.
     #[arg(long)]
     plot: Option<PathBuf>,
+    #[command(flatten)]
+    campaign: cli::isolate::CampaignArgs,
 }
 
 #[derive(Args)]
@@ -395,12 +397,18 @@ fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
         indicatif::ProgressBar::hidden()
     };
     let cache = FmuCache::new(fmu_dir);
+    let campaign = a.campaign.campaign()?;
     let started = Instant::now();
-    let report = tune(&scenario, &cache, &settings, &opts, |r| {
+    if let Some(c) = &campaign.resume {
+        let done = helmsman::campaign::Checkpoint::read(c).map(|c| c.state.iteration + 1).unwrap_or(0);
+        bar.set_position(done.min(opts.iterations + 1) as u64);
+    }
+    let report = tune_campaign(&scenario, &cache, &settings, &opts, &campaign, |r| {
         bar.set_message(format!("{:.6}", r.best_fitness));
         bar.inc(1);
-    })?;
+    });
     bar.finish_and_clear();
+    let report = report?;
     let wall = started.elapsed().as_secs_f64();
     eprintln!(
         "{} co-simulations ({} PSO evaluations + 1 at the scenario's own values) in {wall:.2} s ({:.1} ms each on average over {} threads)",
@@ -409,11 +417,16 @@ fn run_tune(a: TuneArgs, fmu_dir: &Path) -> Result<()> {
         wall * 1e3 / report.co_simulations.max(1) as f64,
         opts.threads.unwrap_or_else(rayon::current_num_threads)
     );
-    if let Some((at, message)) = &report.refused_example {
+    for (kind, count, at, message) in &report.failure_examples {
         let at: Vec<String> = at.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        let what = match *kind {
+            "refused" => "the FMUs refused",
+            "fatal" => "an FMU returned fmi2Fatal in",
+            "crash" => "an isolated FMU process crashed in",
+            _ => "a call passed its time limit in",
+        };
         eprintln!(
-            "warning: the FMUs refused {} of {} co-simulations, each scored +inf (wasted); e.g. at {}: {message}",
-            report.refused,
+            "warning: {what} {count} of {} co-simulations ({kind}), each scored +inf (wasted); first at {}: {message}",
             report.co_simulations,
             at.join(", ")
         );

@@ -40,7 +40,7 @@ use std::fmt;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Bounds of one decision variable.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -105,7 +105,7 @@ impl Default for PsoOptions {
 }
 
 /// State of the swarm after one round of evaluations.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct IterationRecord {
     /// 0 = the initial swarm, then 1..=iterations.
     pub iteration: usize,
@@ -259,6 +259,34 @@ impl Bests {
     }
 }
 
+/// Everything [`minimize_from`] needs to continue a run after a completed
+/// round: the swarm, the bests, the history and where the random numbers
+/// stand. A run continued from it gives the same result, bit for bit, as one
+/// that was never interrupted.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PsoState {
+    /// The seed the run started with.
+    pub seed: u64,
+    /// Position of the generator in its stream (32-bit words drawn).
+    pub word_pos: u128,
+    /// The last completed round (0 = the initial swarm).
+    pub iteration: usize,
+    /// Positions evaluated in that round.
+    pub positions: Vec<Vec<f64>>,
+    /// Velocities that moved them there.
+    pub velocities: Vec<Vec<f64>>,
+    /// Personal bests.
+    pub personal: Vec<Vec<f64>>,
+    /// Their fitness.
+    pub personal_fitness: Vec<f64>,
+    /// Global best.
+    pub global: Vec<f64>,
+    /// Its fitness.
+    pub global_fitness: f64,
+    /// The records of rounds 0..=iteration.
+    pub history: Vec<IterationRecord>,
+}
+
 /// Minimises `fitness` over the box `bounds` with the global-best PSO described in the module
 /// documentation, returning the best position found and one [`IterationRecord`] per round.
 ///
@@ -274,7 +302,25 @@ pub fn minimize<F>(
     bounds: &[Bound],
     opts: &PsoOptions,
     fitness: F,
+    progress: impl FnMut(&IterationRecord),
+) -> Result<PsoResult, PsoError>
+where
+    F: Fn(&[f64]) -> Result<f64, String> + Sync,
+{
+    minimize_from(bounds, opts, None, fitness, progress, |_| {})
+}
+
+/// [`minimize`], continued from `resume` (a state an earlier run with the same
+/// bounds and options handed to `on_round`) when given; `on_round` sees the
+/// state after every completed round, to checkpoint it. The rounds already in
+/// `resume` are not evaluated again (nor passed to `progress`).
+pub fn minimize_from<F>(
+    bounds: &[Bound],
+    opts: &PsoOptions,
+    resume: Option<PsoState>,
+    fitness: F,
     mut progress: impl FnMut(&IterationRecord),
+    mut on_round: impl FnMut(&PsoState),
 ) -> Result<PsoResult, PsoError>
 where
     F: Fn(&[f64]) -> Result<f64, String> + Sync,
@@ -294,21 +340,46 @@ where
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let mut positions = Vec::new();
     let mut velocities = Vec::new();
-    for _ in 0..n {
-        let mut x = Vec::with_capacity(bounds.len());
-        let mut v = Vec::with_capacity(bounds.len());
-        for d in 0..bounds.len() {
-            // lo + u·range < hi for u < 1 except by round-off; the min keeps it inside.
-            x.push((lo[d] + unit(&mut rng) * (hi[d] - lo[d])).min(hi[d]));
-            v.push((2.0 * unit(&mut rng) - 1.0) * vmax[d]);
+    let mut bests;
+    let mut history = Vec::new();
+    let first;
+    if let Some(st) = resume {
+        check_resume(&st, bounds.len(), opts)?;
+        rng.set_word_pos(st.word_pos);
+        positions = st.positions;
+        velocities = st.velocities;
+        bests = Bests {
+            personal: st.personal,
+            personal_fitness: st.personal_fitness,
+            global: st.global,
+            global_fitness: st.global_fitness,
+        };
+        history = st.history;
+        first = st.iteration + 1;
+    } else {
+        for _ in 0..n {
+            let mut x = Vec::with_capacity(bounds.len());
+            let mut v = Vec::with_capacity(bounds.len());
+            for d in 0..bounds.len() {
+                // lo + u·range < hi for u < 1 except by round-off; the min keeps it inside.
+                x.push((lo[d] + unit(&mut rng) * (hi[d] - lo[d])).min(hi[d]));
+                v.push((2.0 * unit(&mut rng) - 1.0) * vmax[d]);
+            }
+            positions.push(x);
+            velocities.push(v);
         }
-        positions.push(x);
-        velocities.push(v);
-    }
-    if let Some(start) = &opts.initial {
-        for (d, x) in positions[0].iter_mut().enumerate() {
-            *x = start[d].clamp(lo[d], hi[d]);
+        if let Some(start) = &opts.initial {
+            for (d, x) in positions[0].iter_mut().enumerate() {
+                *x = start[d].clamp(lo[d], hi[d]);
+            }
         }
+        bests = Bests {
+            personal: positions.clone(),
+            personal_fitness: vec![f64::INFINITY; n],
+            global: positions[0].clone(),
+            global_fitness: f64::INFINITY,
+        };
+        first = 0;
     }
 
     let evaluate = |positions: &[Vec<f64>]| -> Result<Vec<f64>, PsoError> {
@@ -324,15 +395,7 @@ where
             .collect()
     };
 
-    let mut bests = Bests {
-        personal: positions.clone(),
-        personal_fitness: vec![f64::INFINITY; n],
-        global: positions[0].clone(),
-        global_fitness: f64::INFINITY,
-    };
-    let mut history = Vec::new();
-
-    for iteration in 0..=opts.iterations {
+    for iteration in first..=opts.iterations {
         if iteration > 0 {
             for ((x, v), p) in positions.iter_mut().zip(velocities.iter_mut()).zip(&bests.personal) {
                 for d in 0..x.len() {
@@ -366,6 +429,18 @@ where
         };
         progress(&record);
         history.push(record);
+        on_round(&PsoState {
+            seed: opts.seed,
+            word_pos: rng.get_word_pos(),
+            iteration,
+            positions: positions.clone(),
+            velocities: velocities.clone(),
+            personal: bests.personal.clone(),
+            personal_fitness: bests.personal_fitness.clone(),
+            global: bests.global.clone(),
+            global_fitness: bests.global_fitness,
+            history: history.clone(),
+        });
     }
 
     Ok(PsoResult {
@@ -374,6 +449,26 @@ where
         history,
         evaluations: n * (opts.iterations + 1),
     })
+}
+
+/// Refuses a state that does not belong to a run with these options.
+fn check_resume(st: &PsoState, dims: usize, opts: &PsoOptions) -> Result<(), PsoError> {
+    let n = opts.particles;
+    let bad = |why: String| Err(PsoError::BadOption(format!("cannot resume: {why}")));
+    if st.seed != opts.seed {
+        return bad(format!("the state was written with seed {}, not {}", st.seed, opts.seed));
+    }
+    if st.iteration > opts.iterations || st.history.len() != st.iteration + 1 {
+        return bad(format!("the state is at round {} of a run of {} rounds", st.iteration, opts.iterations));
+    }
+    let shapes = [&st.positions, &st.velocities, &st.personal];
+    if shapes.iter().any(|m| m.len() != n || m.iter().any(|x| x.len() != dims))
+        || st.personal_fitness.len() != n
+        || st.global.len() != dims
+    {
+        return bad(format!("the state is not of {n} particles in {dims} dimensions"));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -701,5 +796,28 @@ mod tests {
         assert_eq!(r.history[0].best_position, vec![0.3, 0.3]);
         let bad = PsoOptions { initial: Some(vec![0.3]), ..o };
         assert!(matches!(minimize(&bounds, &bad, needle, |_| {}), Err(PsoError::BadOption(_))));
+    }
+
+    #[test]
+    fn a_run_resumed_from_any_round_equals_the_uninterrupted_one() {
+        let bounds = cube(3, -5.12, 5.12);
+        let o = PsoOptions { threads: Some(2), ..opts(8, 6, 13) };
+        let mut states = Vec::new();
+        let full = minimize_from(&bounds, &o, None, rastrigin, |_| {}, |st| states.push(st.clone())).unwrap();
+        assert_eq!(states.len(), 7);
+        for st in states {
+            let k = st.iteration;
+            let mut seen = Vec::new();
+            let again = minimize_from(&bounds, &o, Some(st), rastrigin, |r| seen.push(r.iteration), |_| {}).unwrap();
+            assert_eq!(again, full, "resumed after round {k}");
+            assert_eq!(seen, ((k + 1)..=6).collect::<Vec<_>>());
+        }
+        let mut other = None;
+        minimize_from(&bounds, &o, None, rastrigin, |_| {}, |st| other = Some(st.clone())).unwrap();
+        let wrong_seed = PsoOptions { seed: 14, ..o.clone() };
+        let e = minimize_from(&bounds, &wrong_seed, other.clone(), rastrigin, |_| {}, |_| {}).unwrap_err();
+        assert!(e.to_string().contains("seed 13"), "{e}");
+        let e = minimize_from(&cube(2, -1.0, 1.0), &o, other, rastrigin, |_| {}, |_| {}).unwrap_err();
+        assert!(e.to_string().contains("2 dimensions"), "{e}");
     }
 }

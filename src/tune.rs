@@ -4,14 +4,17 @@
 //! evaluation), so the result depends only on the seed, not on the threads.
 
 use std::collections::BTreeMap;
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 use anyhow::{Result, anyhow, bail};
 use fmi2::import::VarKind;
 use models::Metrics;
 use serde::Serialize;
 
+use crate::campaign::Checkpoint;
+use crate::isolate::FailureKind;
 use crate::master::{FmuCache, System, Target};
 use crate::pso::{self, Bound, IterationRecord, PsoOptions};
 use crate::scenario::{Scenario, Value};
@@ -161,12 +164,85 @@ pub struct TuneReport {
     /// Co-simulations the FMUs refused (a parameter out of their domain, or a
     /// state that diverged into a refused one), each scored +∞.
     pub refused: usize,
+    /// Co-simulations that failed, of any kind (each scored +∞).
+    pub failed: usize,
+    /// Failed co-simulations by kind: `refused` (fmi2Error/fmi2Discard),
+    /// `fatal` (fmi2Fatal), `crash` (an isolated FMU's process died: signal,
+    /// abort, exit) and `timeout` (a call passed its time limit).
+    pub failures: BTreeMap<String, usize>,
     /// Per-iteration history.
     pub history: Vec<HistoryEntry>,
     /// One refused candidate (the smallest position) and the FMU's message,
     /// for the warning on the console; not in the JSON.
     #[serde(skip)]
     pub refused_example: Option<(BTreeMap<String, f64>, String)>,
+    /// For each kind that occurred: its name, count, and the failure at the
+    /// smallest position with its message, for the console; not in the JSON.
+    #[serde(skip)]
+    pub failure_examples: Vec<(&'static str, usize, BTreeMap<String, f64>, String)>,
+}
+
+/// Where a tuning run keeps its state, and what stops it.
+#[derive(Clone, Debug, Default)]
+pub struct Campaign {
+    /// Write the PSO state here after every round (atomically).
+    pub checkpoint: Option<PathBuf>,
+    /// Continue from this checkpoint (the same settings; `iterations` may grow).
+    pub resume: Option<PathBuf>,
+    /// Set (by a signal handler) to stop at the next evaluation; the run then
+    /// ends with [`Interrupted`], its last completed round in the checkpoint.
+    pub stop: Option<Arc<AtomicBool>>,
+}
+
+/// A tuning run stopped through [`Campaign::stop`].
+#[derive(Debug)]
+pub struct Interrupted {
+    /// The checkpoint written, if any.
+    pub checkpoint: Option<PathBuf>,
+    /// The last round it holds.
+    pub round: Option<usize>,
+}
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match (&self.checkpoint, self.round) {
+            (Some(p), Some(k)) => write!(
+                f,
+                "interrupted: the checkpoint {} holds round {k}; continue with --resume {}",
+                p.display(),
+                p.display()
+            ),
+            (Some(p), None) => {
+                write!(f, "interrupted before the first round completed: {} was not written", p.display())
+            }
+            (None, _) => write!(f, "interrupted"),
+        }
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
+/// What a checkpoint must agree on to be continued (threads and the number of
+/// iterations may differ: neither changes the rounds already done).
+fn setup_of(scenario: &Scenario, settings: &TuneSettings, opts: &PsoOptions) -> Result<Vec<(String, String)>> {
+    let params: Vec<String> = settings.params.iter().map(|p| format!("{}={:?}:{:?}", p.name, p.lo, p.hi)).collect();
+    // Where an instance runs changes no result: a campaign may be resumed isolated.
+    let mut what = scenario.clone();
+    for f in &mut what.fmus {
+        (f.isolate, f.timeout_s) = (false, None);
+    }
+    Ok(vec![
+        ("scenario".into(), what.to_toml()?),
+        ("decision variables".into(), params.join(", ")),
+        ("fitness".into(), format!("{} (rudder weight {:?})", settings.fitness, settings.rudder_weight)),
+        (
+            "PSO options".into(),
+            format!(
+                "{} particles, seed {}, inertia {:?}, c1 {:?}, c2 {:?}, velocity fraction {:?}",
+                opts.particles, opts.seed, opts.inertia, opts.c1, opts.c2, opts.velocity_fraction
+            ),
+        ),
+    ])
 }
 
 fn named_values(settings: &TuneSettings, x: &[f64]) -> BTreeMap<String, f64> {
@@ -198,9 +274,33 @@ pub fn tune(
     opts: &PsoOptions,
     progress: impl FnMut(&IterationRecord),
 ) -> Result<TuneReport> {
+    tune_campaign(scenario, cache, settings, opts, &Campaign::default(), progress)
+}
+
+/// [`tune`] with checkpoints, resumption and a stop flag. A co-simulation that
+/// fails (refused, fatal, crashed, timed out) scores +∞ and is counted by
+/// kind; it never ends the campaign. The report of a resumed run equals that
+/// of an uninterrupted one.
+pub fn tune_campaign(
+    scenario: &Scenario,
+    cache: &FmuCache,
+    settings: &TuneSettings,
+    opts: &PsoOptions,
+    campaign: &Campaign,
+    progress: impl FnMut(&IterationRecord),
+) -> Result<TuneReport> {
     if settings.params.is_empty() {
         bail!("nothing to tune: give at least one --param instance.variable=lo:hi");
     }
+    let setup = setup_of(scenario, settings, opts)?;
+    let resumed = match &campaign.resume {
+        Some(p) => {
+            let c = Checkpoint::read(p)?;
+            c.check_setup(&setup, p)?;
+            Some(c)
+        }
+        None => None,
+    };
     let mut cache = cache.clone();
     let first = System::new(scenario, &mut cache, &[])?;
     let targets: Vec<Target> = settings.params.iter().map(|p| first.resolve(&p.name)).collect::<Result<_>>()?;
@@ -208,46 +308,90 @@ pub fn tune(
         settings.params.iter().map(|p| start_value(scenario, &mut cache, &p.name)).collect::<Result<_>>()?;
     let duration = scenario.simulation.stop - scenario.simulation.start;
     let pool = Mutex::new(vec![first]);
-    let runs = AtomicUsize::new(0);
-    let refusals: Mutex<Vec<(Vec<f64>, String)>> = Mutex::new(Vec::new());
+    let runs = AtomicUsize::new(resumed.as_ref().map_or(0, |c| c.co_simulations));
+    let failures = Mutex::new(resumed.as_ref().map(|c| c.failures.clone()).unwrap_or_default());
+    let abort = AtomicBool::new(false);
+    let stopped = || abort.load(Ordering::Relaxed) || campaign.stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed));
     let make = || -> Result<System> {
         let mut c = cache.clone();
         System::new(scenario, &mut c, &[])
     };
     let evaluate = |x: &[f64]| -> Result<f64, String> {
+        if stopped() {
+            return Err("interrupted".into());
+        }
         let taken = pool.lock().map_err(|_| "worker pool poisoned".to_string())?.pop();
         let mut sys = match taken {
             Some(s) => s,
             None => make().map_err(|e| format!("{e:#}"))?,
         };
         let overrides: Vec<(Target, Value)> = targets.iter().zip(x).map(|(t, v)| (*t, Value::Real(*v))).collect();
-        // A parameter the FMU refuses, or a run that diverges into a refused
-        // state, is a bad candidate, not a failed tuning run.
+        // A parameter the FMU refuses, a run that diverges into a refused
+        // state, a crash or a hang is a bad candidate, not a failed campaign.
         runs.fetch_add(1, Ordering::Relaxed);
-        let f = match sys.run(&overrides, |_, _| {}) {
-            Ok(m) => settings.fitness.of(&m, duration, settings.rudder_weight),
+        let (f, reuse) = match sys.run(&overrides, |_, _| {}) {
+            Ok(m) => (settings.fitness.of(&m, duration, settings.rudder_weight), true),
             Err(e) => {
-                if let Ok(mut r) = refusals.lock() {
-                    r.push((x.to_vec(), format!("{e:#}")));
+                let kind = FailureKind::of(&e);
+                if let Ok(mut r) = failures.lock() {
+                    r.add(kind, x, format!("{e:#}"));
                 }
-                f64::INFINITY
+                // After a fatal status or a dead process, start afresh.
+                (f64::INFINITY, kind == FailureKind::Refused)
             }
         };
-        if let Ok(mut p) = pool.lock() {
+        if reuse && let Ok(mut p) = pool.lock() {
             p.push(sys);
         }
         Ok(f)
     };
-    let initial_fitness = evaluate(&start).map_err(|e| anyhow!(e))?;
+    let initial_fitness = match &resumed {
+        Some(c) => c.initial_fitness,
+        None => evaluate(&start).map_err(|e| anyhow!(e))?,
+    };
     let bounds: Vec<Bound> = settings.params.iter().map(|p| Bound::new(p.name.clone(), p.lo, p.hi)).collect();
     let opts = PsoOptions { initial: Some(start), ..opts.clone() };
-    let result = pso::minimize(&bounds, &opts, evaluate, progress).map_err(|e| anyhow!("{e}"))?;
-    let mut refusals = refusals.into_inner().unwrap_or_default();
-    // The order of the parallel evaluations varies; the example reported does not.
-    refusals.sort_by(|a, b| {
-        a.0.iter().zip(&b.0).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
-    });
-    let refused_example = refusals.first().map(|(x, m)| (named_values(settings, x), m.clone()));
+    let mut round = resumed.as_ref().map(|c| c.state.iteration);
+    let mut write_error = None;
+    let on_round = |st: &pso::PsoState| {
+        let Some(path) = &campaign.checkpoint else {
+            round = Some(st.iteration);
+            return;
+        };
+        let cp = Checkpoint {
+            setup: setup.clone(),
+            initial_fitness,
+            co_simulations: runs.load(Ordering::Relaxed),
+            failures: failures.lock().map(|f| f.clone()).unwrap_or_default(),
+            state: st.clone(),
+        };
+        match cp.write(path) {
+            Ok(()) => round = Some(st.iteration),
+            Err(e) => {
+                abort.store(true, Ordering::Relaxed);
+                write_error.get_or_insert(e);
+            }
+        }
+    };
+    let result = pso::minimize_from(&bounds, &opts, resumed.map(|c| c.state), evaluate, progress, on_round);
+    if let Some(e) = write_error {
+        return Err(e.context("tune stopped: the checkpoint could not be written"));
+    }
+    let result = match result {
+        Ok(r) => r,
+        Err(_) if stopped() => return Err(Interrupted { checkpoint: campaign.checkpoint.clone(), round }.into()),
+        Err(e) => bail!("{e}"),
+    };
+    let failures = failures.into_inner().unwrap_or_default();
+    let refused_example =
+        failures.of(FailureKind::Refused).example.as_ref().map(|(x, m)| (named_values(settings, x), m.clone()));
+    let failure_examples = FailureKind::ALL
+        .iter()
+        .filter_map(|k| {
+            let t = failures.of(*k);
+            t.example.as_ref().map(|(x, m)| (k.name(), t.count, named_values(settings, x), m.clone()))
+        })
+        .collect();
     let named = |x: &[f64]| settings.params.iter().zip(x).map(|(p, v)| (p.name.clone(), *v)).collect();
     Ok(TuneReport {
         best_parameters: named(&result.best_position),
@@ -259,8 +403,11 @@ pub fn tune(
         iterations: opts.iterations,
         evaluations: result.evaluations,
         co_simulations: runs.load(Ordering::Relaxed),
-        refused: refusals.len(),
+        refused: failures.of(FailureKind::Refused).count,
+        failed: failures.total(),
+        failures: failures.counts(),
         refused_example,
+        failure_examples,
         history: result
             .history
             .iter()

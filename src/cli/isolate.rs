@@ -53,3 +53,44 @@ pub fn serve(a: ServeArgs) -> Result<()> {
     helmsman::isolate::server::serve(&a.fmu, &a.name)?;
     Ok(())
 }
+
+/// `tune --checkpoint` and `--resume`.
+#[derive(clap::Args, Debug, Default)]
+pub struct CampaignArgs {
+    /// Write the PSO state here after every iteration (atomically: a temporary file, then a rename); SIGINT/SIGTERM stop at the last saved one.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Continue the run saved in this checkpoint (same settings; --iterations may grow): the JSON equals an uninterrupted run's.
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
+}
+
+impl CampaignArgs {
+    /// The library's campaign, with SIGINT/SIGTERM handlers when checkpointing.
+    pub fn campaign(&self) -> Result<helmsman::tune::Campaign> {
+        let mut c =
+            helmsman::tune::Campaign { checkpoint: self.checkpoint.clone(), resume: self.resume.clone(), stop: None };
+        if c.checkpoint.is_some() {
+            c.stop = Some(stop_on_signals()?);
+        }
+        Ok(c)
+    }
+}
+
+/// A flag set by SIGINT or SIGTERM (instead of the default of dying at once).
+#[cfg(unix)]
+fn stop_on_signals() -> Result<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+    let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, std::sync::Arc::clone(&flag))
+            .map_err(|e| anyhow::anyhow!("cannot handle signal {sig}: {e}"))?;
+    }
+    Ok(flag)
+}
+
+/// Windows: Ctrl-C ends the process as usual; the checkpoint of the last
+/// completed iteration is intact all the same (it is replaced by a rename).
+#[cfg(not(unix))]
+fn stop_on_signals() -> Result<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+    Ok(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)))
+}
