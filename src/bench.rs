@@ -64,6 +64,32 @@ pub struct BenchReport {
     pub tune_20x20_s: f64,
     /// Worker threads used by the tuning run.
     pub threads: usize,
+    /// What `isolate` costs, measured in the same run.
+    pub isolation: IsolationCost,
+}
+
+/// The paper scenario through the FMUs with instances in child processes
+/// (`isolate = true`), against the in-process FMU closed loop.
+#[derive(Clone, Debug, Serialize)]
+pub struct IsolationCost {
+    /// The ship isolated (the usual case: a vessel model from elsewhere), median s per run.
+    pub ship_isolated_s: f64,
+    /// All three instances isolated, median s per run.
+    pub all_isolated_s: f64,
+    /// ship_isolated_s / fmi_closed_loop_s.
+    pub ship_isolated_over_fmi: f64,
+    /// all_isolated_s / fmi_closed_loop_s.
+    pub all_isolated_over_fmi: f64,
+}
+
+/// Median seconds per run of the paper scenario with the named instances isolated.
+pub fn isolated_closed_loop(cache: &mut FmuCache, isolated: &[&str], budget: Duration) -> Result<f64> {
+    let mut scenario = Scenario::paper();
+    for f in scenario.fmus.iter_mut().filter(|f| isolated.contains(&f.name.as_str())) {
+        f.isolate = true;
+    }
+    let mut sys = System::new(&scenario, cache, &[])?;
+    median_time(10, budget, || sys.run(&[], |_, _| {}).map(|_| ()))
 }
 
 fn per_call(n: usize, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
@@ -198,6 +224,8 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>) -> Result<BenchReport>
     let scenario = Scenario::paper();
     let mut sys = System::new(&scenario, &mut cache, &[])?;
     let fmi = median_time(20, budget, || sys.run(&[], |_, _| {}).map(|_| ()))?;
+    let ship_isolated = isolated_closed_loop(&mut cache, &["ship"], budget)?;
+    let all_isolated = isolated_closed_loop(&mut cache, &["ship", "controller", "reference"], budget)?;
 
     let ship = do_step_cost(&mut cache, "NomotoShip")?;
     let controller = do_step_cost(&mut cache, "CourseController")?;
@@ -226,6 +254,12 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>) -> Result<BenchReport>
         serialize_state_s: serialize,
         tune_20x20_s: tune_s,
         threads: tune_threads.unwrap_or_else(rayon::current_num_threads),
+        isolation: IsolationCost {
+            ship_isolated_s: ship_isolated,
+            all_isolated_s: all_isolated,
+            ship_isolated_over_fmi: ship_isolated / fmi,
+            all_isolated_over_fmi: all_isolated / fmi,
+        },
     })
 }
 
@@ -246,6 +280,10 @@ impl BenchReport {
             ("fmi2GetFMUstate + fmi2SetFMUstate", us(self.get_set_state_s)),
             ("fmi2SerializeFMUstate + fmi2DeSerializeFMUstate", us(self.serialize_state_s)),
             ("tune 20×20 (420 co-simulations)", format!("{:.3} s on {} threads", self.tune_20x20_s, self.threads)),
+            ("paper scenario, ship isolated (child process)", ms(self.isolation.ship_isolated_s)),
+            ("  ratio ship isolated / in-process FMUs", format!("{:.2}×", self.isolation.ship_isolated_over_fmi)),
+            ("paper scenario, all three isolated", ms(self.isolation.all_isolated_s)),
+            ("  ratio all isolated / in-process FMUs", format!("{:.2}×", self.isolation.all_isolated_over_fmi)),
         ];
         let mut out = String::from("| measurement | median |\n|---|---|\n");
         for (k, v) in rows {

@@ -305,17 +305,16 @@ impl Remote {
         }
         protocol::frame(&mut self.requests, &[op as u8], body);
         self.pending.push_back(op);
+        if op == Op::DoStep {
+            // Sent at once, so the child steps while the master steps the others.
+            self.send()?;
+        }
         Ok(())
     }
 
-    /// Sends what is queued and checks every answer in order; the last
-    /// answer's payload stays in `payload`. A fatal status ends the child
-    /// (its instance cannot be used again).
-    fn flush(&mut self) -> Result<Fmi2Ok, UnitError> {
-        let Some(p) = self.proc.as_mut() else {
-            return Err(self.error("fmi2?", Failure::Gone("no process".into()), None));
-        };
-        let sent = match p.stdin.as_mut() {
+    /// Writes the queued requests to the child.
+    fn send(&mut self) -> Result<(), UnitError> {
+        let sent = match self.proc.as_mut().and_then(|p| p.stdin.as_mut()) {
             Some(w) => w.write_all(&self.requests).and_then(|_| w.flush()),
             None => Err(std::io::ErrorKind::BrokenPipe.into()),
         };
@@ -325,6 +324,17 @@ impl Remote {
             let f = self.pending.front().map_or("fmi2?", |o| o.function());
             return Err(self.die(f, None));
         }
+        Ok(())
+    }
+
+    /// Sends what is queued and checks every answer in order; the last
+    /// answer's payload stays in `payload`. A fatal status ends the child
+    /// (its instance cannot be used again).
+    fn flush(&mut self) -> Result<Fmi2Ok, UnitError> {
+        if self.proc.is_none() {
+            return Err(self.error("fmi2?", Failure::Gone("no process".into()), None));
+        }
+        self.send()?;
         let mut first_error = None;
         let mut last = Fmi2Ok::Ok;
         while let Some(op) = self.pending.pop_front() {

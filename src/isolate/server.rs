@@ -35,11 +35,9 @@ pub fn serve(path: &Path, name: &str) -> io::Result<()> {
     let mut payload = Vec::with_capacity(1 << 12);
     let mut values = Vec::new();
     loop {
-        // Answers go out when no request is waiting: the master's pipelined
-        // calls (sets, steps) cost one write for the lot.
-        if input.buffer().is_empty() {
-            output.flush()?;
-        }
+        // Every answer goes out before the next call: if that call kills
+        // this process, the master knows which one it was.
+        output.flush()?;
         if !protocol::read_frame(&mut input, &mut head, &mut payload)? {
             return Ok(());
         }
