@@ -223,6 +223,26 @@ fn each_misbehaviour_fails_one_run_naming_instance_call_and_signal() {
 }
 
 #[test]
+fn the_paper_scenario_isolated_is_bit_identical_to_in_process() {
+    let dir = work_dir("bits");
+    let (a, b) = (dir.join("in.csv"), dir.join("iso.csv"));
+    let o = helmsman(&["simulate", "--law", "idc", "--out", a.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    let mut args = vec!["simulate", "--law", "idc", "--out", b.to_str().unwrap(), "--timeout", "30"];
+    args.extend(["--isolate", "ship", "--isolate", "controller", "--isolate", "reference"]);
+    let o = helmsman(&args);
+    assert!(o.status.success(), "{}", text(&o));
+    let (x, y) = (std::fs::read_to_string(&a).unwrap(), std::fs::read_to_string(&b).unwrap());
+    assert_eq!(x.lines().count(), 15_002);
+    assert!(x == y, "the isolated run differs from the in-process one");
+    let o = helmsman(&["simulate", "--isolate", "boat"]);
+    assert!(!o.status.success() && text(&o).contains("--isolate 'boat': no such instance"), "{}", text(&o));
+    let o = helmsman(&["simulate", "--timeout", "-1"]);
+    assert!(!o.status.success() && text(&o).contains("--timeout must be"), "{}", text(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn an_in_process_hang_is_reported_not_stopped() {
     let dir = work_dir("hang");
     let (bad, _) = build_wrapped(&dir);
@@ -286,6 +306,7 @@ fn a_tune_over_a_crashing_and_hanging_fmu_equals_one_where_they_are_refused() {
         assert_eq!(a[key], b[key], "{key} differs");
     }
     let f = &a["failures"];
+    eprintln!("failures over the bad FMU: {f}; over the refusing twin: {}", b["failures"]);
     let n = |v: &serde_json::Value| v.as_u64().unwrap();
     assert!(n(&f["crash"]) >= 2, "{f}");
     assert!(n(&f["fatal"]) >= 1, "{f}");
