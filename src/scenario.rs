@@ -381,15 +381,17 @@ mod tests {
 
     #[test]
     fn isolate_and_timeout_are_optional_keys() {
-        let s = Scenario::from_toml("[[fmu]]\nname='a'\nfmu='b'\nisolate=true\ntimeout_s=2.5\n").unwrap();
-        assert!(s.fmus[0].isolate);
+        let paper = Scenario::paper().to_toml().unwrap();
+        // Absent keys are not written: the paper scenario's file has none.
+        assert!(!paper.contains("isolate") && !paper.contains("timeout_s"));
+        let with = |extra: &str| paper.replacen("fmu = \"NomotoShip\"", &format!("fmu = \"NomotoShip\"\n{extra}"), 1);
+        let s = Scenario::from_toml(&with("isolate = true\ntimeout_s = 2.5")).unwrap();
+        assert!(s.fmus[0].isolate && !s.fmus[1].isolate);
         assert_eq!(s.fmus[0].timeout(), Some(std::time::Duration::from_millis(2500)));
         assert_eq!(Scenario::from_toml(&s.to_toml().unwrap()).unwrap(), s);
-        // Absent keys are not written: the paper scenario's file has none.
-        assert!(!Scenario::paper().to_toml().unwrap().contains("isolate"));
         for bad in ["0", "-1", "nan", "inf"] {
-            let e = Scenario::from_toml(&format!("[[fmu]]\nname='a'\nfmu='b'\ntimeout_s={bad}\n")).unwrap_err();
-            assert!(e.to_string().contains("timeout_s of instance 'a'"), "{e}");
+            let e = Scenario::from_toml(&with(&format!("timeout_s = {bad}"))).unwrap_err();
+            assert!(e.to_string().contains("timeout_s of instance 'ship'"), "{e}");
         }
     }
 
