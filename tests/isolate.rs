@@ -237,7 +237,7 @@ fn the_paper_scenario_isolated_is_bit_identical_to_in_process() {
     assert!(x == y, "the isolated run differs from the in-process one");
     let o = helmsman(&["simulate", "--isolate", "boat"]);
     assert!(!o.status.success() && text(&o).contains("--isolate 'boat': no such instance"), "{}", text(&o));
-    let o = helmsman(&["simulate", "--timeout", "-1"]);
+    let o = helmsman(&["simulate", "--timeout", "0"]);
     assert!(!o.status.success() && text(&o).contains("--timeout must be"), "{}", text(&o));
     let _ = std::fs::remove_dir_all(&dir);
 }
