@@ -354,6 +354,11 @@ pub fn tune_campaign(
     let mut round = resumed.as_ref().map(|c| c.state.iteration);
     let mut write_error = None;
     let on_round = |st: &pso::PsoState| {
+        // A signal may have reached the isolated children too (Ctrl-C goes to
+        // the whole process group): a round it ran into is not saved.
+        if stopped() {
+            return;
+        }
         let Some(path) = &campaign.checkpoint else {
             round = Some(st.iteration);
             return;

@@ -349,17 +349,22 @@ fn a_killed_tune_resumes_to_the_json_of_an_uninterrupted_one() {
     let o = paper_tune(&sc, &whole, &[]).output().unwrap();
     assert!(o.status.success(), "{}", text(&o));
 
-    for (signal, isolate) in [("KILL", false), ("TERM", true)] {
+    // SIGINT goes to the whole process group, as Ctrl-C does: the isolated
+    // children die of it too, and the round they were in must not be saved.
+    for (signal, isolate) in [("KILL", false), ("TERM", true), ("INT", true)] {
         let cp = dir.join(format!("{signal}.checkpoint"));
         let out = dir.join(format!("{signal}.json"));
         let mut extra = vec!["--checkpoint", cp.to_str().unwrap()];
         if isolate {
             extra.extend(["--isolate", "ship"]);
         }
-        let mut child = paper_tune(&sc, &out, &extra).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
+        let mut cmd = paper_tune(&sc, &out, &extra);
+        std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
+        let mut child = cmd.stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
         wait_for(&cp, Duration::from_secs(120));
         assert!(child.try_wait().unwrap().is_none(), "the tune ended before it could be killed");
-        let k = Command::new("kill").arg(format!("-{signal}")).arg(child.id().to_string()).status().unwrap();
+        let target = if signal == "INT" { format!("-{}", child.id()) } else { child.id().to_string() };
+        let k = Command::new("kill").arg(format!("-{signal}")).arg("--").arg(target).status().unwrap();
         assert!(k.success());
         let status = child.wait().unwrap();
         let mut err = String::new();
@@ -368,7 +373,7 @@ fn a_killed_tune_resumes_to_the_json_of_an_uninterrupted_one() {
         assert!(!out.exists(), "SIG{signal}: the killed run wrote its JSON");
         let saved = helmsman::campaign::Checkpoint::read(&cp).unwrap();
         assert!(saved.state.iteration < 12, "SIG{signal}: the run had finished");
-        if signal == "TERM" {
+        if signal != "KILL" {
             assert!(err.contains("interrupted") && err.contains("--resume"), "{err}");
         }
         let o = paper_tune(&sc, &out, &["--resume", cp.to_str().unwrap(), "--checkpoint", cp.to_str().unwrap()])
