@@ -312,18 +312,17 @@ impl Remote {
         Ok(())
     }
 
-    /// Writes the queued requests to the child.
+    /// Writes the queued requests to the child. A broken pipe is not an error
+    /// here: the child died during one of the calls already sent, whose
+    /// answers (read next) tell which one.
     fn send(&mut self) -> Result<(), UnitError> {
-        let sent = match self.proc.as_mut().and_then(|p| p.stdin.as_mut()) {
-            Some(w) => w.write_all(&self.requests).and_then(|_| w.flush()),
-            None => Err(std::io::ErrorKind::BrokenPipe.into()),
-        };
-        self.requests.clear();
-        if sent.is_err() {
-            // A broken pipe: the child is gone; its exit says how.
-            let f = self.pending.front().map_or("fmi2?", |o| o.function());
-            return Err(self.die(f, None));
+        if let Some(p) = self.proc.as_mut()
+            && let Some(w) = p.stdin.as_mut()
+            && w.write_all(&self.requests).and_then(|_| w.flush()).is_err()
+        {
+            p.stdin = None;
         }
+        self.requests.clear();
         Ok(())
     }
 

@@ -33,7 +33,7 @@ pub fn serve(path: &Path, name: &str) -> io::Result<()> {
 
     let mut head = [0u8; 1];
     let mut payload = Vec::with_capacity(1 << 12);
-    let mut values = Vec::new();
+    let mut scratch = Scratch::default();
     loop {
         // Every answer goes out before the next call: if that call kills
         // this process, the master knows which one it was.
@@ -44,12 +44,12 @@ pub fn serve(path: &Path, name: &str) -> io::Result<()> {
         let op = Op::from_byte(head[0])
             .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidData, format!("unknown request {}", head[0])))?;
         out.clear();
-        let result = call(&mut inst, op, &payload, &mut values)?;
+        let result = call(&mut inst, op, &payload, &mut scratch)?;
         match result {
             Ok(status) => {
                 let kind = if status == Fmi2Ok::Warning { KIND_WARNING } else { KIND_OK };
                 protocol::frame(&mut out, &[MAGIC, kind], |o| {
-                    for v in &values {
+                    for v in &scratch.out {
                         o.extend_from_slice(&v.to_bits().to_le_bytes());
                     }
                 });
@@ -67,15 +67,32 @@ pub fn serve(path: &Path, name: &str) -> io::Result<()> {
     }
 }
 
-/// Decodes one request and makes the call; `values` receives what
+/// Buffers reused across calls, so serving a step allocates nothing.
+#[derive(Default)]
+struct Scratch {
+    vr: Vec<u32>,
+    reals: Vec<f64>,
+    ints: Vec<i32>,
+    bools: Vec<bool>,
+    /// What `fmi2GetReal` read.
+    out: Vec<f64>,
+}
+
+/// Reads `n` then `n` value references into `vr`.
+fn read_vrs(r: &mut Reader, vr: &mut Vec<u32>) -> io::Result<()> {
+    let n = r.count(4)?;
+    vr.clear();
+    for _ in 0..n {
+        vr.push(r.u32()?);
+    }
+    Ok(())
+}
+
+/// Decodes one request and makes the call; `s.out` receives what
 /// `fmi2GetReal` read (and is emptied for every other call).
-fn call(inst: &mut Instance, op: Op, payload: &[u8], values: &mut Vec<f64>) -> io::Result<Result<Fmi2Ok, CallError>> {
-    values.clear();
+fn call(inst: &mut Instance, op: Op, payload: &[u8], s: &mut Scratch) -> io::Result<Result<Fmi2Ok, CallError>> {
+    s.out.clear();
     let mut r = Reader::new(payload);
-    let vrs = |r: &mut Reader| -> io::Result<Vec<u32>> {
-        let n = r.count(4)?;
-        (0..n).map(|_| r.u32()).collect()
-    };
     Ok(match op {
         Op::SetupExperiment => {
             let (tf, tol, start, sf, stop) = (r.u8()?, r.f64()?, r.f64()?, r.u8()?, r.f64()?);
@@ -90,28 +107,37 @@ fn call(inst: &mut Instance, op: Op, payload: &[u8], values: &mut Vec<f64>) -> i
             inst.do_step(t, h, flag != 0)
         }
         Op::GetReal => {
-            let vr = vrs(&mut r)?;
-            values.resize(vr.len(), 0.0);
-            let res = inst.get_real(&vr, values);
+            read_vrs(&mut r, &mut s.vr)?;
+            s.out.resize(s.vr.len(), 0.0);
+            let res = inst.get_real(&s.vr, &mut s.out);
             if res.is_err() {
-                values.clear();
+                s.out.clear();
             }
             res
         }
         Op::SetReal => {
-            let vr = vrs(&mut r)?;
-            let v: Vec<f64> = (0..vr.len()).map(|_| r.f64()).collect::<io::Result<_>>()?;
-            inst.set_real(&vr, &v)
+            read_vrs(&mut r, &mut s.vr)?;
+            s.reals.clear();
+            for _ in 0..s.vr.len() {
+                s.reals.push(r.f64()?);
+            }
+            inst.set_real(&s.vr, &s.reals)
         }
         Op::SetInteger => {
-            let vr = vrs(&mut r)?;
-            let v: Vec<i32> = (0..vr.len()).map(|_| r.i32()).collect::<io::Result<_>>()?;
-            inst.set_integer(&vr, &v)
+            read_vrs(&mut r, &mut s.vr)?;
+            s.ints.clear();
+            for _ in 0..s.vr.len() {
+                s.ints.push(r.i32()?);
+            }
+            inst.set_integer(&s.vr, &s.ints)
         }
         Op::SetBoolean => {
-            let vr = vrs(&mut r)?;
-            let v: Vec<bool> = (0..vr.len()).map(|_| r.u8().map(|b| b != 0)).collect::<io::Result<_>>()?;
-            inst.set_boolean(&vr, &v)
+            read_vrs(&mut r, &mut s.vr)?;
+            s.bools.clear();
+            for _ in 0..s.vr.len() {
+                s.bools.push(r.u8()? != 0);
+            }
+            inst.set_boolean(&s.vr, &s.bools)
         }
     })
 }
