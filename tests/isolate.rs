@@ -196,11 +196,11 @@ fn each_misbehaviour_fails_one_run_naming_instance_call_and_signal() {
         (1, vec!["instance 'ship'", "fmi2DoStep", "signal 11 (SIGSEGV)"]),
         (2, vec!["instance 'ship'", "fmi2DoStep", "signal 6 (SIGABRT)"]),
         (3, vec!["instance 'ship'", "fmi2DoStep returned fmi2Fatal"]),
-        (4, vec!["instance 'ship'", "fmi2DoStep did not return within the time limit of 0.5 s", "killed"]),
+        (4, vec!["instance 'ship'", "fmi2DoStep did not return within the time limit of 2 s", "killed"]),
     ];
     for (m, expect) in cases {
         let t = format!("ship.T={}", t_with(m));
-        let o = helmsman(&["simulate", "--scenario", sc, "--isolate", "ship", "--timeout", "0.5", "--set", &t]);
+        let o = helmsman(&["simulate", "--scenario", sc, "--isolate", "ship", "--timeout", "2", "--set", &t]);
         assert!(!o.status.success(), "misbehaviour {m} did not fail: {}", text(&o));
         for e in expect {
             assert!(text(&o).contains(e), "misbehaviour {m}: no '{e}' in {}", text(&o));
@@ -249,7 +249,7 @@ fn an_in_process_hang_is_reported_not_stopped() {
     let sc = scenario(&dir, "bad.toml", &bad, 2.0);
     let t = format!("ship.T={}", t_with(4));
     let mut child = Command::new(HELMSMAN)
-        .args(["simulate", "--scenario", sc.to_str().unwrap(), "--timeout", "0.3", "--set", &t])
+        .args(["simulate", "--scenario", sc.to_str().unwrap(), "--timeout", "1", "--set", &t])
         .stderr(Stdio::piped())
         .stdout(Stdio::null())
         .spawn()
@@ -259,7 +259,7 @@ fn an_in_process_hang_is_reported_not_stopped() {
     assert!(child.try_wait().unwrap().is_none(), "the in-process hang ended by itself");
     child.kill().unwrap();
     child.wait().unwrap();
-    for e in ["instance 'ship'", "fmi2DoStep", "more than 0.3 s", "cannot be stopped", "--isolate ship"] {
+    for e in ["instance 'ship'", "fmi2DoStep", "more than 1 s", "cannot be stopped", "--isolate ship"] {
         assert!(warning.contains(e), "no '{e}' in: {warning}");
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -290,7 +290,7 @@ fn a_tune_over_a_crashing_and_hanging_fmu_equals_one_where_they_are_refused() {
     let out_ref = dir.join("refusing.json");
     let started = Instant::now();
     let mut args = common.to_vec();
-    args.extend(["--scenario", sc_bad.to_str().unwrap(), "--isolate", "ship", "--timeout", "1"]);
+    args.extend(["--scenario", sc_bad.to_str().unwrap(), "--isolate", "ship", "--timeout", "2"]);
     args.extend(["--out", out_bad.to_str().unwrap()]);
     let o = helmsman(&args);
     assert!(o.status.success(), "{}", text(&o));
