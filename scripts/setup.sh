@@ -9,6 +9,8 @@ need=()
 command -v nm >/dev/null 2>&1 || need+=(binutils)
 command -v cc >/dev/null 2>&1 || need+=(gcc)
 command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
+# tests/isolate.rs signals a running tune with kill(1) (`command -v` would find the shell builtin).
+[ -x /bin/kill ] || [ -x /usr/bin/kill ] || need+=(procps)
 python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || need+=(python3-venv)
 # libcosimpy's bundled libcosimc.so links libatomic.so.1 (gcc usually brings it).
 dpkg -s libatomic1 >/dev/null 2>&1 || need+=(libatomic1)
