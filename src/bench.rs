@@ -122,6 +122,32 @@ pub struct BenchReport {
     /// Measurements whose median exceeded their minimum by more than
     /// [`BUSY_EXCESS`]: the machine was busy, rerun on a quiet one.
     pub busy: Vec<String>,
+    /// What `isolate` costs, measured in the same run.
+    pub isolation: IsolationCost,
+}
+
+/// The paper scenario through the FMUs with instances in child processes
+/// (`isolate = true`), against the in-process FMU closed loop.
+#[derive(Clone, Debug, Serialize)]
+pub struct IsolationCost {
+    /// The ship isolated (the usual case: a vessel model from elsewhere), s per run.
+    pub ship_isolated_s: f64,
+    /// All three instances isolated, s per run.
+    pub all_isolated_s: f64,
+    /// ship_isolated_s / fmi_closed_loop_s.
+    pub ship_isolated_over_fmi: f64,
+    /// all_isolated_s / fmi_closed_loop_s.
+    pub all_isolated_over_fmi: f64,
+}
+
+/// Seconds per run of the paper scenario with the named instances isolated.
+pub fn isolated_closed_loop(cache: &mut FmuCache, isolated: &[&str], budget: Duration) -> Result<Spread> {
+    let mut scenario = Scenario::paper();
+    for f in scenario.fmus.iter_mut().filter(|f| isolated.contains(&f.name.as_str())) {
+        f.isolate = true;
+    }
+    let mut sys = System::new(&scenario, cache, &[])?;
+    repeated(10, budget, || sys.run(&[], |_, _| {}).map(|_| ()))
 }
 
 /// Seconds per call of `f`, timed in batches of `n` calls.
@@ -297,6 +323,9 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>, mut progress: impl FnM
     let inprocess = keep("inprocess_closed_loop_s", inprocess);
     let fmi = keep("fmi_closed_loop_s", fmi);
     let fmi3 = fmi3.map(|s| keep("fmi3_closed_loop_s", s));
+    let ship_isolated = keep("ship_isolated_s", isolated_closed_loop(&mut cache, &["ship"], budget)?);
+    let all_isolated =
+        keep("all_isolated_s", isolated_closed_loop(&mut cache, &["ship", "controller", "reference"], budget)?);
 
     progress("fmi2DoStep of each FMU");
     let ship = keep("do_step_ship_s", do_step_cost(&mut cache, "NomotoShip")?);
@@ -346,6 +375,12 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>, mut progress: impl FnM
         threads: tune_threads.unwrap_or_else(rayon::current_num_threads),
         spread,
         busy,
+        isolation: IsolationCost {
+            ship_isolated_s: ship_isolated,
+            all_isolated_s: all_isolated,
+            ship_isolated_over_fmi: ship_isolated / fmi,
+            all_isolated_over_fmi: all_isolated / fmi,
+        },
     })
 }
 
@@ -357,7 +392,7 @@ impl BenchReport {
         let ms = |s: f64| format!("{:.3} ms", s * 1e3);
         let sec = |s: f64| format!("{s:.3} s");
         let tune = format!("tune 20×20 (421 co-simulations, {} threads)", self.threads);
-        let rows: [(&str, &str, &dyn Fn(f64) -> String); 11] = [
+        let rows: [(&str, &str, &dyn Fn(f64) -> String); 13] = [
             ("paper scenario in-process (15 001 samples)", "inprocess_closed_loop_s", &ms),
             ("paper scenario through the FMUs (Rust master)", "fmi_closed_loop_s", &ms),
             ("paper scenario through the FMI 3.0 FMUs (Rust master)", "fmi3_closed_loop_s", &ms),
@@ -369,6 +404,8 @@ impl BenchReport {
             ("fmi2GetFMUstate + fmi2SetFMUstate", "get_set_state_s", &us),
             ("fmi2SerializeFMUstate + fmi2DeSerializeFMUstate", "serialize_state_s", &us),
             (&tune, "tune_20x20_s", &sec),
+            ("paper scenario, ship isolated (child process)", "ship_isolated_s", &ms),
+            ("paper scenario, all three isolated", "all_isolated_s", &ms),
         ];
         let mut out = String::from("| measurement | min | median | max | runs |\n|---|---|---|---|---|\n");
         for (label, key, unit) in rows {
@@ -383,6 +420,18 @@ impl BenchReport {
             }
             if key == "fmi_closed_loop_s" {
                 out.push_str(&format!("| ratio FMI / in-process (minima) | {:.2}× | | | |\n", self.fmi_over_inprocess));
+            }
+            let iso = &self.isolation;
+            match key {
+                "ship_isolated_s" => out.push_str(&format!(
+                    "| ratio ship isolated / in-process FMUs (minima) | {:.2}× | | | |\n",
+                    iso.ship_isolated_over_fmi
+                )),
+                "all_isolated_s" => out.push_str(&format!(
+                    "| ratio all isolated / in-process FMUs (minima) | {:.2}× | | | |\n",
+                    iso.all_isolated_over_fmi
+                )),
+                _ => {}
             }
             if let (true, Some(s3)) = (key == "fmi3_closed_loop_s", self.fmi3_closed_loop_s) {
                 out.push_str(&format!(

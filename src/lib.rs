@@ -6,8 +6,10 @@
 //! ([`plot`]); the `helmsman` binary is its command line.
 
 pub mod bench;
+pub mod campaign;
 pub mod experiment;
 pub mod identify;
+pub mod isolate;
 pub mod master;
 pub mod plot;
 pub mod pso;

@@ -94,6 +94,27 @@ pub struct FmuEntry {
     /// archive of one (`fmi3/NomotoShip`), or a path to a `.fmu` of FMI 2.0 or
     /// 3.0 (relative to the scenario file).
     pub fmu: String,
+    /// Run this instance in a child process (`helmsman serve-fmu`), so that a
+    /// crash, abort or hang of its FMU fails one co-simulation, not the master.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub isolate: bool,
+    /// Wall-clock limit of each FMI call of this instance, in seconds: an
+    /// isolated instance is killed when it passes it; an in-process one can
+    /// only be reported (a warning while it runs, an error when it returns).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub timeout_s: Option<f64>,
+}
+
+impl FmuEntry {
+    /// An in-process entry without a time limit.
+    pub fn new(name: impl Into<String>, fmu: impl Into<String>) -> FmuEntry {
+        FmuEntry { name: name.into(), fmu: fmu.into(), isolate: false, timeout_s: None }
+    }
+
+    /// The per-call limit, if any.
+    pub fn timeout(&self) -> Option<std::time::Duration> {
+        self.timeout_s.map(std::time::Duration::from_secs_f64)
+    }
 }
 
 /// One connection of an output to an input.
@@ -221,7 +242,7 @@ impl Scenario {
     /// The paper scenario of SPEC §4: NomotoShip, CourseController and
     /// HeadingReference with their default values, connected as in SPEC §8.
     pub fn paper() -> Scenario {
-        let fmu = |name: &str, id: &str| FmuEntry { name: name.into(), fmu: id.into() };
+        let fmu = FmuEntry::new;
         let c = |from: &str, to: &str| Connection { from: from.into(), to: to.into() };
         Scenario {
             simulation: Simulation::default(),
@@ -281,6 +302,11 @@ impl Scenario {
             }
             if self.fmus[..i].iter().any(|g| g.name == f.name) {
                 bail!("FMU instance name '{}' is used twice", f.name);
+            }
+            if let Some(t) = f.timeout_s
+                && !(t.is_finite() && t > 0.0 && t <= 1e9)
+            {
+                bail!("timeout_s of instance '{}' must be a number of seconds > 0, got {t}", f.name);
             }
         }
         let refs = self.connections.iter().flat_map(|c| [&c.from, &c.to]);
@@ -378,13 +404,29 @@ mod tests {
     #[test]
     fn fmi_version_renames_model_identifiers_only() {
         let mut s = Scenario::paper();
-        s.fmus.push(FmuEntry { name: "other".into(), fmu: "dir/Other.fmu".into() });
+        s.fmus.push(FmuEntry::new("other", "dir/Other.fmu"));
         let s3 = s.clone().with_fmi_version(3).unwrap();
         let specs: Vec<&str> = s3.fmus.iter().map(|f| f.fmu.as_str()).collect();
         assert_eq!(specs, ["fmi3/NomotoShip", "fmi3/CourseController", "fmi3/HeadingReference", "dir/Other.fmu"]);
         assert_eq!(s3.instance_of("CourseController"), Some("controller"));
         assert_eq!(s3.clone().with_fmi_version(2).unwrap(), s);
         assert!(s.with_fmi_version(1).unwrap_err().to_string().contains("2 or 3"));
+    }
+
+    #[test]
+    fn isolate_and_timeout_are_optional_keys() {
+        let paper = Scenario::paper().to_toml().unwrap();
+        // Absent keys are not written: the paper scenario's file has none.
+        assert!(!paper.contains("isolate") && !paper.contains("timeout_s"));
+        let with = |extra: &str| paper.replacen("fmu = \"NomotoShip\"", &format!("fmu = \"NomotoShip\"\n{extra}"), 1);
+        let s = Scenario::from_toml(&with("isolate = true\ntimeout_s = 2.5")).unwrap();
+        assert!(s.fmus[0].isolate && !s.fmus[1].isolate);
+        assert_eq!(s.fmus[0].timeout(), Some(std::time::Duration::from_millis(2500)));
+        assert_eq!(Scenario::from_toml(&s.to_toml().unwrap()).unwrap(), s);
+        for bad in ["0", "-1", "nan", "inf"] {
+            let e = Scenario::from_toml(&with(&format!("timeout_s = {bad}"))).unwrap_err();
+            assert!(e.to_string().contains("timeout_s of instance 'ship'"), "{e}");
+        }
     }
 
     #[test]
