@@ -329,6 +329,9 @@ impl<'a> Inst3<'a> {
     }
 
     /// `fmi3SetFMUState`.
+    // Any pointer may be passed: the FMU must refuse one it did not hand out
+    // without dereferencing it (what the tests check), so this is not `unsafe`.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
     pub fn set_state(&mut self, s: fmi3FMUState) -> i32 {
         // SAFETY: a live instance; the FMU checks the state pointer.
         unsafe { (self.fmu.f.fmi3SetFMUState)(self.c, s) }
@@ -341,6 +344,9 @@ impl<'a> Inst3<'a> {
     }
 
     /// `fmi3SerializedFMUStateSize` and `fmi3SerializeFMUState`.
+    // Any pointer may be passed: the FMU must refuse one it did not hand out
+    // without dereferencing it (what the tests check), so this is not `unsafe`.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
     pub fn serialize(&mut self, s: fmi3FMUState) -> (i32, Vec<u8>) {
         let mut n = 0usize;
         // SAFETY: a live instance; `n` is a valid out-variable.

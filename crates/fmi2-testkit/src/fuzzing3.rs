@@ -251,7 +251,7 @@ impl<M: Model> Harness<M> {
             2 => _ = self.checked("fmi3ExitInitializationMode", |_, c| unsafe { y::exit_initialization_mode::<M>(c) }),
             3 => _ = self.checked("fmi3Terminate", |_, c| unsafe { y::terminate::<M>(c) }),
             4 => _ = self.checked("fmi3Reset", |_, c| unsafe { y::reset::<M>(c) }),
-            5..=10 => self.values(b, (code % 24 - 5) / 2, code % 2 == 0),
+            5..=10 => self.values(b, (code % 24 - 5) / 2, code.is_multiple_of(2)),
             11 => {
                 let (name, ty, writing) = OTHER_TYPES[b.u8() as usize % OTHER_TYPES.len()];
                 let vrs = [b.vr::<M>()];
@@ -333,7 +333,7 @@ impl<M: Model> Harness<M> {
                     k @ 0..=219 => STEPS[k as usize % STEPS.len()],
                     _ => b.real(),
                 };
-                if h >= 20.0 && h < 1e7 {
+                if (20.0..1e7).contains(&h) {
                     return;
                 }
                 let nulls = b.u8();
@@ -460,7 +460,7 @@ pub fn sample_call_sequences() -> Vec<Vec<u8>> {
     let mut a = vec![1u8];
     a.extend(init);
     for k in 0..40 {
-        a.extend([6u8, 0, 1, k, (k % 16) as u8]);
+        a.extend([6u8, 0, 1, k, k % 16]);
         a.extend(step(0));
     }
     a.extend([12, 15, 0, 23, 13, 0, 3, 4]);
