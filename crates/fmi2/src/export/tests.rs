@@ -419,3 +419,99 @@ fn setup_and_logging_arguments() {
         f.last_message_contains("unknown log category 'logBogus'");
     }
 }
+
+/// The FMI 3.0 face of the layer on the tiny model: the lifecycle, the
+/// out-arguments of fmi3DoStep, counts, the Boolean byte, the instance tags
+/// of the two versions, and the log callback.
+mod fmi3_face {
+    use std::ffi::{CStr, c_void};
+    use std::sync::Mutex;
+
+    use super::test_model::{self, Tiny};
+    use crate::export::fmi3 as y;
+    use crate::export::{Phase, inspect};
+    use crate::model::Model;
+    use crate::types3::*;
+
+    static LOG: Mutex<Vec<(i32, String)>> = Mutex::new(Vec::new());
+
+    unsafe extern "C" fn record(_: *mut c_void, status: fmi3StatusC, _: fmi3String, message: fmi3String) {
+        // SAFETY: the layer passes a NUL-terminated message.
+        let m = unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned();
+        LOG.lock().unwrap().push((status, m));
+    }
+
+    fn instance() -> fmi3Instance {
+        let token = std::ffi::CString::new(Tiny::INFO.instantiation_token()).unwrap();
+        // SAFETY: live strings and callback.
+        let c = unsafe {
+            y::instantiate_co_simulation::<Tiny>(
+                c"t3".as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                0,
+                0,
+                0,
+                0,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                Some(record),
+                None,
+            )
+        };
+        assert!(!c.is_null());
+        c
+    }
+
+    #[test]
+    fn lifecycle_step_out_arguments_and_counts() {
+        let c = instance();
+        let (u, x, flag) = (test_model::U, test_model::X, test_model::FLAG);
+        // SAFETY (this block): a live instance; arrays and out-variables of the stated sizes.
+        unsafe {
+            assert_eq!(y::enter_initialization_mode::<Tiny>(c, 1, 1e-6, 2.0, 1, 3.0), 0);
+            assert_eq!(y::set_float64::<Tiny>(c, &u, 1, &0.5, 1), 0);
+            assert_eq!(y::exit_initialization_mode::<Tiny>(c), 0);
+            let (mut e, mut t, mut r, mut last) = (9u8, 9u8, 9u8, 0.0);
+            assert_eq!(y::do_step::<Tiny>(c, 2.0, 0.25, 1, &mut e, &mut t, &mut r, &mut last), 0);
+            assert_eq!((e, t, r, last), (0, 0, 0, 2.25));
+            let mut v = [0.0];
+            assert_eq!(y::get_float64::<Tiny>(c, &x, 1, v.as_mut_ptr(), 1), 0);
+            assert_eq!(v[0], 0.125, "x' = gain·u = 0.5 over 0.25 s");
+            // nValues must equal the number of value references.
+            let before = inspect::<Tiny>(c).state;
+            assert_eq!(y::get_float64::<Tiny>(c, &x, 1, v.as_mut_ptr(), 0), 3);
+            assert!(LOG.lock().unwrap().iter().any(|(s, m)| *s == 3 && m.contains("nValues = 0")));
+            assert_eq!(inspect::<Tiny>(c).phase, Phase::Error);
+            assert_eq!(inspect::<Tiny>(c).state, before);
+            assert_eq!(y::reset::<Tiny>(c), 0);
+            // A Boolean byte other than 0 and 1 is true, never undefined behaviour.
+            assert_eq!(y::set_boolean::<Tiny>(c, &flag, 1, &7u8, 1), 0);
+            let mut b = [9u8];
+            assert_eq!(y::enter_initialization_mode::<Tiny>(c, 0, 0.0, 0.0, 0, 0.0), 0);
+            assert_eq!(y::get_boolean::<Tiny>(c, &flag, 1, b.as_mut_ptr(), 1), 0);
+            assert_eq!(b[0], 1);
+            // A bad tolerance is refused; the instance is unchanged but for the phase.
+            assert_eq!(y::reset::<Tiny>(c), 0);
+            assert_eq!(y::enter_initialization_mode::<Tiny>(c, 1, f64::NAN, 0.0, 0, 0.0), 3);
+            y::free_instance::<Tiny>(c);
+        }
+    }
+
+    #[test]
+    fn the_two_versions_refuse_each_others_instances() {
+        let c = instance();
+        // SAFETY (this block): a live FMI 3.0 instance given to FMI 2.0 functions, which check its tag.
+        unsafe {
+            assert_eq!(crate::export::enter_initialization_mode::<Tiny>(c), crate::types::fmi2Status::fmi2Error);
+            crate::export::free_instance::<Tiny>(c);
+            assert_eq!(inspect::<Tiny>(c).phase, Phase::Instantiated, "fmi2FreeInstance freed an FMI 3.0 instance");
+            assert_eq!(y::unsupported::<Tiny>(c, "fmi3EnterEventMode", y::Unsupported::EventMode), 3);
+            assert!(
+                LOG.lock().unwrap().iter().any(|(_, m)| m.contains("fmi3EnterEventMode: this FMU has no Event Mode"))
+            );
+            y::free_instance::<Tiny>(c);
+        }
+    }
+}
