@@ -110,7 +110,8 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             fmi3: true,
             enabled: initial_categories(logging_on != FMI3_FALSE),
             states: Vec::new(),
-            index: VarIndex::new(M::INFO.variables),
+            index: VarIndex::new::<M>(),
+            step_checked: None,
         };
         let refuse = |inst: &Instance<M>, msg: String| {
             inst.log(fmi2Status::fmi2Error, Category::Error, || format!("fmi3InstantiateCoSimulation: {msg}"));

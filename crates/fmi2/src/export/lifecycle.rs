@@ -81,6 +81,7 @@ pub unsafe fn exit_initialization_mode_as<M: Model>(c: fmi2Component, function: 
     let body = |this: &mut Instance<M>| {
         this.trace(|| function.into());
         this.model.exit_initialization(this.start_time)?;
+        this.step_checked = None;
         this.phase = Phase::StepComplete;
         Ok(fmi2Status::fmi2OK)
     };
@@ -128,6 +129,7 @@ pub unsafe fn reset_as<M: Model>(c: fmi2Component, function: &'static str) -> fm
     let body = |this: &mut Instance<M>| {
         this.trace(|| function.into());
         this.model = M::instantiate();
+        this.step_checked = None;
         this.phase = Phase::Instantiated;
         this.time = 0.0;
         this.start_time = 0.0;

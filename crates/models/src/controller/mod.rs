@@ -14,14 +14,19 @@
 //! `command_filter`; this module holds what the laws share: the parameters,
 //! the SVM terms, the tuning law (33), the output clamp and V1 (19).
 
+mod alarms;
 mod command_filter;
 mod laws;
+pub mod wave_filter;
+
+pub use alarms::{AlarmState, Indications};
 
 use crate::units::deg;
 use crate::{clamp, finite, math, non_negative, positive};
 use command_filter::Bounded;
 use laws::{Command, Errors, SvmTerms};
 use serde::{Deserialize, Serialize};
+pub use wave_filter::WaveFilterParams;
 
 /// Control law selector (an Integer in the FMU interface).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -122,6 +127,21 @@ pub struct ControllerParams {
     /// Law 4: weight w of the heading term in the Lyapunov function (C10); it
     /// scales the heading-error term of δ⁰ (C5). 1 is the paper's ½e².
     pub heading_weight: f64,
+    /// Law 4's own λ1 (its yaw-rate stage, c2 = λ1·T + 1/(4μ1²), C5); laws 1 and 3 use `lambda1`.
+    pub law4_lambda1: f64,
+    /// Law 4's own μ1 (C5, C11); laws 1 and 3 use `mu1`.
+    pub law4_mu1: f64,
+    /// Law 4's own learning rate ε1 (C12); laws 1 and 3 use `eps1`.
+    pub law4_eps1: f64,
+    /// Law 4's support vectors (the 5×5 dictionary when true); laws 1 and 3 use `svm_dictionary`.
+    pub law4_svm_dictionary: bool,
+    /// Heading error |ψ_d − ψ| beyond which the off-heading alarm counts (rad).
+    pub off_heading_limit: f64,
+    /// How long (s) the error must stay beyond `off_heading_limit` before the alarm.
+    pub off_heading_delay: f64,
+    /// The wave filter: the law acts on estimated low-frequency heading and
+    /// yaw rate when it is enabled ([`wave_filter`]).
+    pub wave_filter: WaveFilterParams,
 }
 
 /// Number of support vectors of the dictionary (5 × 5 grid).
@@ -175,6 +195,20 @@ impl ControllerParams {
         filter_omega: 10.0,
         filter_margin: 0.8,
         heading_weight: 0.35,
+        // Law 4's own gains: the settings of docs/law4.md for a ±35°, 2.3 °/s
+        // gear, so that `law = 4` alone is safe (the shared λ1 = 2, μ1 = 0.25
+        // ask for a bandwidth c2/T ≈ 2.4 rad/s no such gear can follow).
+        law4_lambda1: 0.3,
+        law4_mu1: 2.0,
+        law4_eps1: 3.0,
+        law4_svm_dictionary: true,
+        // Off-heading alarm: 5° for 30 s. Autopilots offer limits of a few
+        // degrees and a delay of tens of seconds (MSC.64(67) Annex 3 leaves
+        // both to the officer of the watch); 30 s keeps the paper scenario's
+        // initial 10° error (halved in about 7 s) from raising it.
+        off_heading_limit: deg(5.0),
+        off_heading_delay: 30.0,
+        wave_filter: WaveFilterParams::OFF,
     };
 
     /// Checks the parameters; the message names the offending parameter and value.
@@ -204,9 +238,15 @@ impl ControllerParams {
         positive("filter_omega", self.filter_omega)?;
         positive("filter_margin", self.filter_margin)?;
         positive("heading_weight", self.heading_weight)?;
+        non_negative("law4_lambda1", self.law4_lambda1)?;
+        positive("law4_mu1", self.law4_mu1)?;
+        non_negative("law4_eps1", self.law4_eps1)?;
+        positive("off_heading_limit", self.off_heading_limit)?;
+        non_negative("off_heading_delay", self.off_heading_delay)?;
         if self.filter_margin > 1.0 {
             return Err(format!("parameter filter_margin = {} must be <= 1", self.filter_margin));
         }
+        self.wave_filter.validate()?;
         if self.alpha < 0.0 && self.law == Law::SvmL2Filtered {
             return Err(format!("parameter alpha = {} must be >= 0 for law 4", self.alpha));
         }
@@ -225,9 +265,19 @@ impl ControllerParams {
         )
     }
 
-    /// c2 = λ1·T + 1/(4μ1²), the ζ̄ gain of law 4 (eq. C5).
+    /// c2 = λ1·T + 1/(4μ1²), the ζ̄ gain of law 4 (eq. C5), with law 4's own λ1, μ1.
     fn c2(&self) -> f64 {
-        self.lambda1 * self.t + 1.0 / (4.0 * self.mu1 * self.mu1)
+        self.law4_lambda1 * self.t + 1.0 / (4.0 * self.law4_mu1 * self.law4_mu1)
+    }
+
+    /// The learning rate ε1 of the law in use (law 4 has its own).
+    fn learning_rate(&self) -> f64 {
+        if self.law == Law::SvmL2Filtered { self.law4_eps1 } else { self.eps1 }
+    }
+
+    /// Whether the law in use takes the 5×5 dictionary as support vectors (law 4 has its own switch).
+    pub fn uses_dictionary(&self) -> bool {
+        if self.law == Law::SvmL2Filtered { self.law4_svm_dictionary } else { self.svm_dictionary }
     }
 
     /// Internal step of law 4's filter for a sample of `ts`: at most 0.01 s and
@@ -316,6 +366,8 @@ pub struct CourseController {
     pub filter: [f64; 4],
     /// Law 4: compensating signals [χ1, χ2] (rad, rad/s).
     pub chi: [f64; 2],
+    /// Wave filter: observer state [ξ̂₁, ξ̂₂, ψ̂, r̂, b̂] for the next sample.
+    pub wave_filter: wave_filter::State,
 }
 
 /// The tuned weights of one channel: the paper's two or the dictionary's 25.
@@ -333,9 +385,11 @@ impl Weights {
     }
 }
 
-/// Everything one evaluation of the law produces, including what the tuning needs.
+/// One evaluation of the law at a sample: the outputs δ_c(t_k) … and what
+/// the step after the sample needs (the tuning's kernel values, errors and
+/// filter state), so that a sample is computed once for both.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-struct Evaluation {
+pub struct Evaluation {
     out: ControllerOutputs,
     x: [f64; 2],
     /// φ of the paper's two support vectors (unused with the dictionary).
@@ -349,6 +403,13 @@ struct Evaluation {
     chi: [f64; 2],
     /// Law 4: the unfiltered yaw-rate command r_c⁰ = r_d + λe.
     r_c0: f64,
+}
+
+impl Evaluation {
+    /// δ_c(t_k) and the monitoring signals of this sample.
+    pub fn outputs(&self) -> &ControllerOutputs {
+        &self.out
+    }
 }
 
 /// Whether every value is finite (one plain loop per slice: chaining the
@@ -375,7 +436,14 @@ impl CourseController {
             started: false,
             filter: [0.0; 4],
             chi: [0.0; 2],
+            wave_filter: [0.0; 5],
         }
+    }
+
+    /// The wave filter's state at the sample of `inp`: [ξ̂₁, ξ̂₂, ψ̂, r̂, b̂]
+    /// (started from `inp` at the first sample).
+    pub fn wave_estimate(&self, inp: &ControllerInputs) -> wave_filter::State {
+        if self.started { self.wave_filter } else { wave_filter::start(&self.params, inp) }
     }
 
     /// Whether the SVM terms and their tuning are active for the chosen law.
@@ -400,7 +468,7 @@ impl CourseController {
     /// stays scalar: it is the hot path of every tuning run.
     fn svm_terms(&self, x: [f64; 2], kernel_at: [f64; 2]) -> (SvmTerms, [f64; 2]) {
         let p = &self.params;
-        if p.svm_dictionary {
+        if p.uses_dictionary() {
             if !self.svm_active() {
                 return (SvmTerms::default(), [0.0; 2]);
             }
@@ -420,8 +488,18 @@ impl CourseController {
         (terms, phi2)
     }
 
-    /// The law's evaluation at the inputs of t_k: one function per law.
-    fn evaluate(&self, inp: &ControllerInputs) -> Evaluation {
+    /// The law's evaluation at the inputs of t_k (one function per law):
+    /// pass it to [`CourseController::advance`] to step without computing
+    /// the sample again.
+    pub fn evaluate(&self, inp: &ControllerInputs) -> Evaluation {
+        // With the wave filter the law acts on the estimated low-frequency motion.
+        let estimated;
+        let inp = if self.params.wave_filter.enabled {
+            estimated = wave_filter::estimated(inp, &self.wave_estimate(inp));
+            &estimated
+        } else {
+            inp
+        };
         let law = self.params.law;
         match law {
             Law::SvmL2 => self.evaluate_paper_law(inp, laws::svm_l2),
@@ -548,6 +626,7 @@ impl CourseController {
     ) -> ([f64; N], [f64; N]) {
         let p = &self.params;
         let (mut h1, mut h2) = (*h1, *h2);
+        let eps1 = p.learning_rate();
         if self.svm_active() {
             // Law 4 learns from ζ̄, so that a saturated rudder winds up neither
             // the command nor the weights.
@@ -558,9 +637,9 @@ impl CourseController {
             let norm = math::sqrt(zeta * zeta + xi * xi); // ‖[ζ, ξ]‖, eq. (34)
             for i in 0..N {
                 // (33) H1' ← H1' + Ts(ε1·φ·ζ − ε2·|ζ|·H1').
-                h1[i] += ts * (p.eps1 * phi[i] * zeta - p.eps2 * zeta.abs() * h1[i]);
+                h1[i] += ts * (eps1 * phi[i] * zeta - p.eps2 * zeta.abs() * h1[i]);
                 // (33) H2' ← H2' + Ts(ε1·φ·ξ − ε2·‖[ζ, ξ]‖·H2').
-                h2[i] += ts * (p.eps1 * phi[i] * err2 - p.eps2 * norm * h2[i]);
+                h2[i] += ts * (eps1 * phi[i] * err2 - p.eps2 * norm * h2[i]);
             }
         }
         (h1, h2)
@@ -581,6 +660,15 @@ impl CourseController {
     /// The parameters must have passed `validate()`: they are not re-checked
     /// on this hot path (an invalid one shows up as a refused non-finite state).
     pub fn step(&mut self, inp: &ControllerInputs, ts: f64) -> Result<(), String> {
+        let ev = self.evaluate(inp);
+        self.advance(inp, &ev, ts)
+    }
+
+    /// [`CourseController::step`] with the sample's evaluation already made:
+    /// `ev` must be `self.evaluate(inp)` of the controller as it is now (the
+    /// caller caches it between reading the outputs and stepping).
+    pub fn advance(&mut self, inp: &ControllerInputs, ev: &Evaluation, ts: f64) -> Result<(), String> {
+        debug_assert_eq!(*ev, self.evaluate(inp), "advance needs the evaluation of this sample");
         if !ts.is_finite() || ts <= 0.0 {
             return Err(format!("sample time ts = {ts} must be finite and > 0"));
         }
@@ -600,16 +688,15 @@ impl CourseController {
                 return Err(format!("input {name} = {v} is not finite"));
             }
         }
-        let ev = self.evaluate(inp);
         let p = &self.params;
         // The tuning works on a copy of the weights in use (2, or 25 with the
         // dictionary), so that a refused step leaves the controller as it was.
-        let (h1, h2) = if p.svm_dictionary {
+        let (h1, h2) = if p.uses_dictionary() {
             let phi = self.dictionary_kernels(ev.kernel_at[0], ev.kernel_at[1]);
-            let (h1, h2) = self.tuned(&ev, ts, &self.h1, &self.h2, &phi);
+            let (h1, h2) = self.tuned(ev, ts, &self.h1, &self.h2, &phi);
             (Weights::Dictionary(h1), Weights::Dictionary(h2))
         } else {
-            let (h1, h2) = self.tuned(&ev, ts, &[self.h1[0], self.h1[1]], &[self.h2[0], self.h2[1]], &ev.phi2);
+            let (h1, h2) = self.tuned(ev, ts, &[self.h1[0], self.h1[1]], &[self.h2[0], self.h2[1]], &ev.phi2);
             (Weights::Paper(h1), Weights::Paper(h2))
         };
         let history = if self.started { [ev.x, self.history[0]] } else { [ev.x, ev.x] };
@@ -618,8 +705,13 @@ impl CourseController {
         } else {
             (ev.filter, ev.chi)
         };
+        let wave = if p.wave_filter.enabled {
+            wave_filter::advance(p, &self.wave_estimate(inp), inp, ts)
+        } else {
+            self.wave_filter
+        };
         let all_finite =
-            [h1.values(), h2.values(), history.as_flattened(), &filter, &chi].iter().all(|xs| finite_all(xs));
+            [h1.values(), h2.values(), history.as_flattened(), &filter, &chi, &wave].iter().all(|xs| finite_all(xs));
         if !all_finite {
             return Err(format!(
                 "controller state became non-finite (alpha' = {:?}, beta' = {:?}, x = {:?})",
@@ -634,6 +726,7 @@ impl CourseController {
         self.history = history;
         self.filter = filter;
         self.chi = chi;
+        self.wave_filter = wave;
         self.started = true;
         Ok(())
     }
@@ -662,6 +755,9 @@ impl CourseController {
             if !v.is_finite() {
                 return Err(format!("state {name} = {v} is not finite"));
             }
+        }
+        if !finite_all(&self.wave_filter) {
+            return Err(format!("wave filter state {:?} is not finite", self.wave_filter));
         }
         Ok(())
     }
@@ -800,7 +896,7 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_refused_by_name() {
-        let cases: [Mutation; 9] = [
+        let cases: [Mutation; 13] = [
             ("sigma", |p| p.sigma = 0.0),
             ("K", |p| p.k = 0.0),
             ("T", |p| p.t = -1.0),
@@ -810,6 +906,10 @@ mod tests {
             ("eps2", |p| p.eps2 = f64::NAN),
             ("command_limit", |p| p.command_limit = 0.0),
             ("lambda", |p| p.lambda = f64::INFINITY),
+            ("law4_mu1", |p| p.law4_mu1 = 0.0),
+            ("law4_eps1", |p| p.law4_eps1 = -1.0),
+            ("off_heading_limit", |p| p.off_heading_limit = 0.0),
+            ("off_heading_delay", |p| p.off_heading_delay = -1.0),
         ];
         for (name, f) in cases {
             let mut p = ControllerParams::default();
@@ -856,8 +956,28 @@ mod tests {
         assert!(c.validate_state().unwrap_err().contains("beta2"));
     }
 
+    #[test]
+    fn law4_at_its_start_values_survives_the_mismatch_that_broke_it() {
+        // Issue 16: `law = 4` alone on the paper scenario, the controller's
+        // K, T, α off by −30 %, +30 %, +30 %: the shared λ1 = 2, μ1 = 0.25
+        // lost the reference (RMSE ≈ 33°); law 4's own gains hold it.
+        use crate::closed_loop::{ClosedLoopScenario, simulate};
+        let rmse = |c: ControllerParams| {
+            let mut s = ClosedLoopScenario::paper();
+            s.controller = ControllerParams { k: s.ship.k * 0.7, t: s.ship.t * 1.3, alpha: s.ship.alpha * 1.3, ..c };
+            simulate(&s, |_| {}).map_or(f64::INFINITY, |m| m.heading_rmse.to_degrees())
+        };
+        let start = ControllerParams { law: Law::SvmL2Filtered, ..Default::default() };
+        let shared = ControllerParams { law4_lambda1: 2.0, law4_mu1: 0.25, ..start.clone() };
+        let pd = ControllerParams { law: Law::Pd, ..Default::default() };
+        let (ok, bad, pd) = (rmse(start), rmse(shared), rmse(pd));
+        println!("heading RMSE: law 4 at start values {ok:.3}°, with the shared λ1, μ1 {bad:.3}°, PD {pd:.3}°");
+        assert!(bad > 20.0, "the failure this guards against no longer shows");
+        assert!(ok < 1.1 * pd, "law 4 at its start values: {ok}° against PD's {pd}°");
+    }
+
     fn law4() -> ControllerParams {
-        ControllerParams { law: Law::SvmL2Filtered, lambda1: 0.3, mu1: 2.0, ..Default::default() }
+        ControllerParams { law: Law::SvmL2Filtered, law4_svm_dictionary: false, law4_eps1: 0.1, ..Default::default() }
     }
 
     #[test]

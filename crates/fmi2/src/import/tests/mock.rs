@@ -532,7 +532,7 @@ fn wrong_guid_fails_instantiation_with_the_message() {
     let fmu = mock_fmu(&XML.replace("{mock-guid}", "{other}"));
     let e = fmu.instantiate("m3", true).unwrap_err();
     assert!(matches!(&e, ImportError::Instantiate { instance, .. } if instance == "m3"), "{e:?}");
-    assert_eq!(e.to_string(), "fmi2Instantiate of FMU 'Mock' as 'm3' returned NULL: wrong fmuGUID \"{other}\"");
+    assert_eq!(e.to_string(), "instantiating FMU 'Mock' as 'm3' returned NULL: wrong fmuGUID \"{other}\"");
     assert_eq!(fmu.live_instances(), 0);
     assert!(matches!(fmu.instantiate("a\0b", false), Err(ImportError::InvalidArgument { .. })));
 }
@@ -609,7 +609,7 @@ fn instance_moves_to_another_thread() {
 struct Counting;
 
 thread_local! {
-    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    pub(crate) static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 // SAFETY: forwards to the system allocator, only counting.
