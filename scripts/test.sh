@@ -8,7 +8,7 @@ cargo build --release --locked --all-targets
 # Includes tests/windows.rs (win64 DLLs under Wine, helmsman.exe) and
 # tests/reproducible.rs (a second clean build of the FMU crates, compared byte for byte).
 cargo test --release --locked
-# A CI-sized leak check (300 lifecycles of every FMU under valgrind, ~10 s).
+# A CI-sized leak check (300 lifecycles of every FMU, through FMI 2.0 and 3.0, under valgrind).
 scripts/leakcheck.sh 300
 # Fuzz smoke test: every target of fuzz/ for 20 s from the committed seeds; fails on a
 # crash or on a harness that no longer reaches the code (installs cargo-fuzz if missing).

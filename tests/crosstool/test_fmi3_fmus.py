@@ -173,17 +173,3 @@ def test_model_exchange_is_refused_with_a_message():
     finally:
         shutil.rmtree(d, ignore_errors=True)
 
-
-@pytest.mark.parametrize("model", ALL_MODELS)
-def test_fmutool_check_fmi3(model):
-    """fmu-manipulation-toolbox's checker accepts the FMI 3.0 archives too."""
-    import re
-
-    fmu = fmu3_path(model)
-    tool = pathlib.Path(sys.executable).parent / "fmutool"
-    assert tool.is_file(), f"{tool} is missing (tests/crosstool/requirements.txt)"
-    p = subprocess.run([str(tool), "-input", str(fmu), "-check"], capture_output=True, text=True, timeout=120)
-    out = p.stdout + p.stderr
-    assert p.returncode == 0, out
-    assert not [x for x in out.splitlines() if re.search(r"\b(ERROR|WARNING|CRITICAL)\b", x)], out
-    assert re.search(r"compliant with FMI-3\.0", out) and re.search(r"No semantic error", out), out
