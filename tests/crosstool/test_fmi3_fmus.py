@@ -172,3 +172,4 @@ def test_model_exchange_is_refused_with_a_message():
         assert log.messages and "Co-Simulation FMU only" in log.messages[-1][2], log.messages
     finally:
         shutil.rmtree(d, ignore_errors=True)
+
