@@ -384,6 +384,9 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>, mut progress: impl FnM
     })
 }
 
+/// A row of the table: label, key of the figure, unit formatting.
+type Row<'a> = (&'a str, &'a str, &'a dyn Fn(f64) -> String);
+
 impl BenchReport {
     /// A human-readable table: the minimum of each time, with its median and
     /// maximum, then any busy-machine warnings.
@@ -392,7 +395,7 @@ impl BenchReport {
         let ms = |s: f64| format!("{:.3} ms", s * 1e3);
         let sec = |s: f64| format!("{s:.3} s");
         let tune = format!("tune 20×20 (421 co-simulations, {} threads)", self.threads);
-        let rows: [(&str, &str, &dyn Fn(f64) -> String); 13] = [
+        let rows: [Row; 13] = [
             ("paper scenario in-process (15 001 samples)", "inprocess_closed_loop_s", &ms),
             ("paper scenario through the FMUs (Rust master)", "fmi_closed_loop_s", &ms),
             ("paper scenario through the FMI 3.0 FMUs (Rust master)", "fmi3_closed_loop_s", &ms),
