@@ -359,17 +359,21 @@ mod host {
     }
 
     #[test]
-    fn dlls_export_exactly_fmi2_and_import_only_system_dlls() {
+    fn dlls_export_exactly_fmi2_and_fmi3_and_import_only_system_dlls() {
         for (id, _) in helmsman::fmus::ALL {
             let pe = parse_pe(&dll(id));
             let mut exports = pe.exports.clone();
             exports.sort();
-            assert_eq!(exports, FMI2_FUNCTIONS, "{id}.dll: exported names");
-            assert_eq!(pe.functions, 34, "{id}.dll: exported functions (ordinals)");
+            // The one library serves both archives: the 34 FMI 2.0 and the 75 FMI 3.0 functions.
+            let mut expected: Vec<&str> =
+                FMI2_FUNCTIONS.iter().copied().chain(fmi2::abi3::Functions::NAMES.iter().copied()).collect();
+            expected.sort();
+            assert_eq!(exports, expected, "{id}.dll: exported names");
+            assert_eq!(pe.functions, expected.len() as u32, "{id}.dll: exported functions (ordinals)");
             let foreign: Vec<_> = pe.imports.iter().chain(&pe.delay_imports).filter(|d| !is_system_dll(d)).collect();
             assert!(foreign.is_empty(), "{id}.dll imports non-system DLLs {foreign:?} (all: {:?})", pe.imports);
             assert_eq!(pe.timestamp, 0, "{id}.dll: the PE header has a time stamp (not reproducible)");
-            println!("{id}.dll: 34 FMI 2.0 exports; imports {:?}", pe.imports);
+            println!("{id}.dll: 34 FMI 2.0 + 75 FMI 3.0 exports; imports {:?}", pe.imports);
         }
     }
 
