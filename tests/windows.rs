@@ -460,12 +460,23 @@ mod host {
         }
 
         fn run(&self, exe: &Path, args: &[&str], envs: &[(&str, String)]) -> Output {
-            let mut c = self.command(exe);
-            c.args(args);
-            for (k, v) in envs {
-                c.env(k, v);
+            let attempt = || {
+                let mut c = self.command(exe);
+                c.args(args);
+                for (k, v) in envs {
+                    c.env(k, v);
+                }
+                run_with_timeout(&mut c, Duration::from_secs(300))
+            };
+            let out = attempt();
+            // Wine's own client–server transport failing (seen once under load:
+            // "wine client error:0: recvmsg: Connection reset by peer") says
+            // nothing about the DLLs: run that program once more.
+            if !out.status.success() && text(&out).contains("wine client error") {
+                eprintln!("retrying {}: {}", exe.display(), text(&out).trim());
+                return attempt();
             }
-            run_with_timeout(&mut c, Duration::from_secs(300))
+            out
         }
 
         /// `C:\` of the prefix, as a unix path.
