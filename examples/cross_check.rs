@@ -226,8 +226,9 @@ fn mariner_inputs() -> Table {
     merge(&["rudder_command"], &[rudder])
 }
 
-/// HeadingReference: a heading setpoint of steps (30°, then −15°). In the
-/// default mode 1 (harmonic, the paper scenario) the setpoint is not used.
+/// HeadingReference: a heading setpoint of steps (30°, then −15°) and a
+/// constant speed of 7.7 m/s (the Mariner's service speed). In the default
+/// mode 1 (harmonic, the paper scenario) neither is used.
 fn reference_inputs() -> Table {
     let setpoint = vec![
         (0.0, 0.0),
@@ -237,7 +238,8 @@ fn reference_inputs() -> Table {
         (90.0, -15.0 * DEG_TO_RAD),
         (150.0, -15.0 * DEG_TO_RAD),
     ];
-    merge(&["heading_setpoint"], &[setpoint])
+    let speed = vec![(0.0, 7.7), (150.0, 7.7)];
+    merge(&["heading_setpoint", "speed"], &[setpoint, speed])
 }
 
 /// CourseController: the ship motion and reference of the paper scenario's
@@ -454,8 +456,8 @@ fn case(model: &str, md: &fmi2::import::ModelDescription, timing: Timing) -> Res
                  (10°, 100 s), which does not use `heading_setpoint` (mode 2, the rate- and \
                  acceleration-limited setpoint filter, would need a parameter change, which a cross-check \
                  run does not make).",
-                "`heading_setpoint` [rad]: 0, a step to 30° at 20 s, a step to −15° at 90 s (not used in \
-                 the default mode 1).",
+                "`heading_setpoint` [rad]: 0, a step to 30° at 20 s, a step to −15° at 90 s; `speed` [m/s]: \
+                 7.7 throughout (neither is used in the default mode 1).",
             ),
             reference_inputs(),
         ),
