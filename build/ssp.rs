@@ -174,6 +174,12 @@ fn write_component(w: &mut Xml, name: &str, info: &'static ModelInfo) -> Result<
     start(w, "ssd:Connectors", &[])?;
     for v in info.variables {
         let Some(k) = kind(v.causality) else { continue };
+        // An input no connection drives is left out: it keeps its start value
+        // in every tool (fmpy 0.3.32's SSP runner wires such inputs to an
+        // unrelated output: it fed the ship's rudder angle to `speed`).
+        if v.causality == Causality::Input && !CONNECTIONS.iter().any(|c| c.2 == name && c.3 == v.name) {
+            continue;
+        }
         start(
             w,
             "ssd:Connector",

@@ -126,9 +126,13 @@ def test_ssd_is_the_paper_scenario():
         assert comp.get("source") == f"resources/{model}.fmu"
         md = read_model_description(str(fmu_path(model)))
         variables = {v.name: v for v in md.modelVariables}
-        # One connector per input and output, typed and with the FMU's unit.
+        # One connector per output and per connected input, typed and with the
+        # FMU's unit (an unconnected input keeps its start value).
         connectors = {c.get("name"): c for c in comp.findall("ssd:Connectors/ssd:Connector", NS)}
-        interface = {v.name for v in md.modelVariables if v.causality in ("input", "output")}
+        connected = {c.get("endConnector") for c in system.findall("ssd:Connections/ssd:Connection", NS)
+                     if c.get("endElement") == inst}
+        interface = {v.name for v in md.modelVariables
+                     if v.causality == "output" or (v.causality == "input" and v.name in connected)}
         assert set(connectors) == interface, (inst, set(connectors) ^ interface)
         for name, c in connectors.items():
             v = variables[name]
