@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{3158ae55-b501-5f01-9478-927e64165280}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{9a49cd1f-eaec-5dc7-951b-80187828367b}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -107,7 +107,7 @@
       <Real unit="1/s" start="0.1"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="lambda1" valueReference="21" description="λ1, gain of the ζ channel (eq. 30), laws 1 and 3 (law 4: law4_lambda1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="lambda1" valueReference="21" description="λ1, gain of the ζ channel (eq. 30)" causality="parameter" variability="tunable" initial="exact">
       <Real start="2"/>
     </ScalarVariable>
     <!-- index 20 -->
@@ -119,7 +119,7 @@
       <Real start="0.4356"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="eps1" valueReference="24" description="ε1, learning rate of the tuning law (eq. 33), laws 1 and 3 (law 4: law4_eps1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="eps1" valueReference="24" description="ε1, learning rate of the tuning law (eq. 33)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.1"/>
     </ScalarVariable>
     <!-- index 23 -->
@@ -135,7 +135,7 @@
       <Real unit="s" start="50"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="mu1" valueReference="28" description="μ1, L2-gain attenuation level (eq. 51), &gt; 0, laws 1 and 3 (law 4: law4_mu1)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="mu1" valueReference="28" description="μ1, L2-gain attenuation level (eq. 51), &gt; 0" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.25"/>
     </ScalarVariable>
     <!-- index 27 -->
@@ -183,7 +183,7 @@
       <Integer min="1" max="4" start="1"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="svm_dictionary" valueReference="44" description="Support vectors of laws 1 and 3 (law 4: law4_svm_dictionary): false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="svm_dictionary" valueReference="44" description="Support vectors: false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 39 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CourseController" instantiationToken="{eae6dcfd-c1a6-598b-bd5c-693d295bb059}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="CourseController" instantiationToken="{b6dae946-cf95-52a0-a1ea-4dcd03e2c65d}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -52,14 +52,14 @@
     <Float64 name="V1" valueReference="18" description="Lyapunov function V1 = ½e² + ½T·ζ² + ½T_E·ξ² (eq. 19)" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="delta_d" valueReference="19" description="Virtual control δ_d (desired rudder angle, eq. 16)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="lambda" valueReference="20" description="λ of ζ = ė + λ·e (eq. 14)" causality="parameter" variability="tunable" initial="exact" unit="1/s" start="0.1"/>
-    <Float64 name="lambda1" valueReference="21" description="λ1, gain of the ζ channel (eq. 30), laws 1 and 3 (law 4: law4_lambda1)" causality="parameter" variability="tunable" initial="exact" start="2"/>
+    <Float64 name="lambda1" valueReference="21" description="λ1, gain of the ζ channel (eq. 30)" causality="parameter" variability="tunable" initial="exact" start="2"/>
     <Float64 name="lambda2" valueReference="22" description="λ2, gain of the ξ channel (eq. 30)" causality="parameter" variability="tunable" initial="exact" start="2"/>
     <Float64 name="sigma" valueReference="23" description="σ, width of the Gaussian kernel (eq. 46), &gt; 0" causality="parameter" variability="tunable" initial="exact" start="0.4356"/>
-    <Float64 name="eps1" valueReference="24" description="ε1, learning rate of the tuning law (eq. 33), laws 1 and 3 (law 4: law4_eps1)" causality="parameter" variability="tunable" initial="exact" start="0.1"/>
+    <Float64 name="eps1" valueReference="24" description="ε1, learning rate of the tuning law (eq. 33)" causality="parameter" variability="tunable" initial="exact" start="0.1"/>
     <Float64 name="eps2" valueReference="25" description="ε2, leakage rate of the tuning law (eq. 33)" causality="parameter" variability="tunable" initial="exact" start="0.1"/>
     <Float64 name="k1" valueReference="26" description="k1, heading-error gain of the PD law (eq. 50)" causality="parameter" variability="tunable" initial="exact" start="5"/>
     <Float64 name="k2" valueReference="27" description="k2, yaw-rate-error gain of the PD law (eq. 50)" causality="parameter" variability="tunable" initial="exact" unit="s" start="50"/>
-    <Float64 name="mu1" valueReference="28" description="μ1, L2-gain attenuation level (eq. 51), &gt; 0, laws 1 and 3 (law 4: law4_mu1)" causality="parameter" variability="tunable" initial="exact" start="0.25"/>
+    <Float64 name="mu1" valueReference="28" description="μ1, L2-gain attenuation level (eq. 51), &gt; 0" causality="parameter" variability="tunable" initial="exact" start="0.25"/>
     <Float64 name="r2" valueReference="29" description="r2, weight of ė in the evaluation signal (eq. 51)" causality="parameter" variability="tunable" initial="exact" start="1"/>
     <Float64 name="K" valueReference="30" description="Nominal rudder gain K of the design model" causality="parameter" variability="tunable" initial="exact" unit="1/s" start="-0.95"/>
     <Float64 name="T" valueReference="31" description="Nominal time constant T of the design model" causality="parameter" variability="tunable" initial="exact" unit="s" start="10.31"/>
@@ -71,7 +71,7 @@
     <Boolean name="literal_zeta_in_command" valueReference="42" description="Eq. (30)/(31) as printed: λ2·T_E·ζ instead of the ξ the stability proof needs" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="command_limit_enabled" valueReference="43" description="Clamp δ_c to ±command_limit" causality="parameter" variability="tunable" initial="exact" start="false"/>
     <Int32 name="law" valueReference="50" description="Control law: 1 = SVM + L2-gain, 2 = PD, 3 = SVM + inverse dynamic compensation, 4 = SVM + L2-gain with command filters (saturation-aware)" causality="parameter" variability="fixed" initial="exact" min="1" max="4" start="1"/>
-    <Boolean name="svm_dictionary" valueReference="44" description="Support vectors of laws 1 and 3 (law 4: law4_svm_dictionary): false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Boolean name="svm_dictionary" valueReference="44" description="Support vectors: false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Float64 name="svm_term_alpha" valueReference="60" description="SVM term Σα&apos;·k of the heading channel" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="svm_term_beta" valueReference="61" description="SVM term Σβ&apos;·k of the servo channel" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="delta_filtered" valueReference="62" description="Law 4: filtered desired rudder δ_f (C6); else δ_d" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>

@@ -129,13 +129,13 @@ fmi2::fmu_variables! {
         => get(m.outputs().delta_d);
     LAMBDA = 20: real via gain("lambda", "λ of ζ = ė + λ·e (eq. 14)").start(P.lambda).unit(units::PER_S)
         => field(m.controller.params.lambda);
-    LAMBDA1 = 21: real via gain("lambda1", "λ1, gain of the ζ channel (eq. 30), laws 1 and 3 (law 4: law4_lambda1)").start(P.lambda1)
+    LAMBDA1 = 21: real via gain("lambda1", "λ1, gain of the ζ channel (eq. 30)").start(P.lambda1)
         => field(m.controller.params.lambda1);
     LAMBDA2 = 22: real via gain("lambda2", "λ2, gain of the ξ channel (eq. 30)").start(P.lambda2)
         => field(m.controller.params.lambda2);
     SIGMA = 23: real via gain("sigma", "σ, width of the Gaussian kernel (eq. 46), > 0").start(P.sigma)
         => field(m.controller.params.sigma);
-    EPS1 = 24: real via gain("eps1", "ε1, learning rate of the tuning law (eq. 33), laws 1 and 3 (law 4: law4_eps1)").start(P.eps1)
+    EPS1 = 24: real via gain("eps1", "ε1, learning rate of the tuning law (eq. 33)").start(P.eps1)
         => field(m.controller.params.eps1);
     EPS2 = 25: real via gain("eps2", "ε2, leakage rate of the tuning law (eq. 33)").start(P.eps2)
         => field(m.controller.params.eps2);
@@ -143,7 +143,7 @@ fmi2::fmu_variables! {
         => field(m.controller.params.k1);
     K2 = 27: real via gain("k2", "k2, yaw-rate-error gain of the PD law (eq. 50)").start(P.k2).unit(units::S)
         => field(m.controller.params.k2);
-    MU1 = 28: real via gain("mu1", "μ1, L2-gain attenuation level (eq. 51), > 0, laws 1 and 3 (law 4: law4_mu1)").start(P.mu1)
+    MU1 = 28: real via gain("mu1", "μ1, L2-gain attenuation level (eq. 51), > 0").start(P.mu1)
         => field(m.controller.params.mu1);
     R2 = 29: real via gain("r2", "r2, weight of ė in the evaluation signal (eq. 51)").start(P.r2)
         => field(m.controller.params.r2);
@@ -177,7 +177,7 @@ fmi2::fmu_variables! {
                Some(_) => Ok(()),
                None => Err("law must be 1 (SVM + L2-gain), 2 (PD), 3 (SVM + inverse dynamic compensation) or 4 (SVM + L2-gain with command filters)".into()),
            });
-    SVM_DICTIONARY = 44: boolean("svm_dictionary", "Support vectors of laws 1 and 3 (law 4: law4_svm_dictionary): false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]")
+    SVM_DICTIONARY = 44: boolean("svm_dictionary", "Support vectors: false = x(k−1), x(k−2) of [e, ė] (eq. 48); true = fixed 5×5 grid over [r/r_s, ṙ_c/a_s]")
         .parameter().bool_start(P.svm_dictionary)
         => field(m.controller.params.svm_dictionary);
     SVM_TERM_ALPHA = 60: real via feedthrough("svm_term_alpha", "SVM term Σα'·k of the heading channel", ALL_INPUTS)
