@@ -15,7 +15,7 @@ use fmi2::import::{Causality, Fmu, VarKind};
 use models::{Metrics, MetricsAccumulator, Sample};
 
 use crate::isolate::{MemberFailure, Unit, UnitError};
-use crate::scenario::{Coupling, Scenario, Value};
+use crate::scenario::{Coupling, Scenario, Simulation, Value};
 
 /// Where the project's FMUs are looked up by model identifier: `HELMSMAN_FMU_DIR`
 /// if set, else the folder the build script packaged them into.
@@ -128,12 +128,92 @@ fn fail(context: String, error: UnitError) -> anyhow::Error {
     anyhow::Error::new(MemberFailure { context, error })
 }
 
+/// A failed call where the master met it: `instance 'name'`, with the time
+/// for a step (cold: the hot loop only moves the boxed error).
+#[cold]
+#[inline(never)]
+#[allow(clippy::boxed_local)] // the hot loop hands the box over unopened
+fn failed(name: &str, time: Option<f64>, error: Box<UnitError>) -> anyhow::Error {
+    match time {
+        Some(t) => fail(format!("instance '{name}' at t = {t} s"), *error),
+        None => fail(format!("instance '{name}'"), *error),
+    }
+}
+
+/// How the stepping loop calls an instance; the error is boxed so that a
+/// result is one register on the hot path.
+trait Calls {
+    fn get_real(u: &mut Unit, vr: &[u32], values: &mut [f64]) -> Result<(), Box<UnitError>>;
+    fn set_real(u: &mut Unit, vr: &[u32], values: &[f64]) -> Result<(), Box<UnitError>>;
+    fn do_step(u: &mut Unit, t: f64, h: f64) -> Result<(), Box<UnitError>>;
+}
+
+/// Through [`Unit`]: isolated instances, time limits.
+struct ViaUnit;
+
+impl Calls for ViaUnit {
+    fn get_real(u: &mut Unit, vr: &[u32], values: &mut [f64]) -> Result<(), Box<UnitError>> {
+        u.get_real(vr, values).map(|_| ()).map_err(Box::new)
+    }
+    fn set_real(u: &mut Unit, vr: &[u32], values: &[f64]) -> Result<(), Box<UnitError>> {
+        u.set_real(vr, values).map(|_| ()).map_err(Box::new)
+    }
+    fn do_step(u: &mut Unit, t: f64, h: f64) -> Result<(), Box<UnitError>> {
+        u.do_step(t, h, true).map(|_| ()).map_err(Box::new)
+    }
+}
+
+/// Straight to the importer's instance: every unit of the system is in
+/// process without a time limit (checked before the loop; a unit that is not
+/// falls back to [`ViaUnit`]).
+struct Direct;
+
+#[cold]
+#[inline(never)]
+fn boxed(e: fmi2::import::CallError) -> Box<UnitError> {
+    Box::new(UnitError::Call(e))
+}
+
+impl Calls for Direct {
+    #[inline(always)]
+    fn get_real(u: &mut Unit, vr: &[u32], values: &mut [f64]) -> Result<(), Box<UnitError>> {
+        match u.direct() {
+            Some(i) => i.get_real(vr, values).map(|_| ()).map_err(boxed),
+            None => ViaUnit::get_real(u, vr, values),
+        }
+    }
+    #[inline(always)]
+    fn set_real(u: &mut Unit, vr: &[u32], values: &[f64]) -> Result<(), Box<UnitError>> {
+        match u.direct() {
+            Some(i) => i.set_real(vr, values).map(|_| ()).map_err(boxed),
+            None => ViaUnit::set_real(u, vr, values),
+        }
+    }
+    #[inline(always)]
+    fn do_step(u: &mut Unit, t: f64, h: f64) -> Result<(), Box<UnitError>> {
+        match u.direct() {
+            Some(i) => i.do_step(t, h, true).map(|_| ()).map_err(boxed),
+            None => ViaUnit::do_step(u, t, h),
+        }
+    }
+}
+
 /// One batched read of several outputs of one instance into value slots.
 struct ReadBatch {
     member: usize,
     vrs: Vec<u32>,
     slots: Vec<usize>,
     buf: Vec<f64>,
+    /// The first slot when `slots` is a contiguous run: the values are then
+    /// read into `values` in place, without the copy through `buf`.
+    start: Option<usize>,
+}
+
+impl ReadBatch {
+    fn new(member: usize, vrs: Vec<u32>, slots: Vec<usize>) -> ReadBatch {
+        let start = slots.first().copied().filter(|&s0| slots.iter().enumerate().all(|(i, &s)| s == s0 + i));
+        ReadBatch { member, buf: vec![0.0; vrs.len()], vrs, slots, start }
+    }
 }
 
 /// One batched write of several inputs of one instance from value slots.
@@ -310,10 +390,8 @@ impl System {
                 }
             }
         }
-        sys.record = batches(&items)
-            .into_iter()
-            .map(|(member, vrs, slots)| ReadBatch { member, buf: vec![0.0; vrs.len()], vrs, slots })
-            .collect();
+        sys.record =
+            batches(&items).into_iter().map(|(member, vrs, slots)| ReadBatch::new(member, vrs, slots)).collect();
         Ok(sys)
     }
 
@@ -445,7 +523,7 @@ impl System {
             self.levels.push(Level {
                 reads: batches(&reads)
                     .into_iter()
-                    .map(|(member, vrs, slots)| ReadBatch { member, buf: vec![0.0; vrs.len()], vrs, slots })
+                    .map(|(member, vrs, slots)| ReadBatch::new(member, vrs, slots))
                     .collect(),
                 writes: batches(&writes)
                     .into_iter()
@@ -453,13 +531,49 @@ impl System {
                     .collect(),
             });
         }
+        // Renumber the slots so that each read batch fills a contiguous run
+        // of `values` (every connection is read by exactly one batch).
+        let mut perm = vec![0; n];
+        let mut next = 0;
+        for r in self.levels.iter().flat_map(|l| &l.reads) {
+            for &slot in &r.slots {
+                perm[slot] = next;
+                next += 1;
+            }
+        }
+        let mut sources = self.sources.clone();
+        for (old, &new) in perm.iter().enumerate() {
+            sources[new] = self.sources[old];
+        }
+        self.sources = sources;
+        for level in &mut self.levels {
+            for r in &mut level.reads {
+                let slots = r.slots.iter().map(|&s| perm[s]).collect();
+                *r = ReadBatch::new(r.member, std::mem::take(&mut r.vrs), slots);
+            }
+            for w in &mut level.writes {
+                for slot in &mut w.slots {
+                    *slot = perm[*slot];
+                }
+            }
+        }
         Ok(())
     }
 
-    fn read(members: &mut [Member], values: &mut [f64], reads: &mut [ReadBatch]) -> Result<()> {
+    #[inline(always)]
+    fn read<C: Calls>(members: &mut [Member], values: &mut [f64], reads: &mut [ReadBatch]) -> Result<()> {
         for r in reads {
             let u = &mut members[r.member];
-            u.instance.get_real(&r.vrs, &mut r.buf).map_err(|e| fail(format!("instance '{}'", u.name), e))?;
+            if let Some(start) = r.start {
+                let run = &mut values[start..start + r.vrs.len()];
+                if let Err(e) = C::get_real(&mut u.instance, &r.vrs, run) {
+                    return Err(failed(&u.name, None, e));
+                }
+                continue;
+            }
+            if let Err(e) = C::get_real(&mut u.instance, &r.vrs, &mut r.buf) {
+                return Err(failed(&u.name, None, e));
+            }
             for (slot, v) in r.slots.iter().zip(&r.buf) {
                 values[*slot] = *v;
             }
@@ -467,22 +581,26 @@ impl System {
         Ok(())
     }
 
-    fn write(members: &mut [Member], values: &[f64], writes: &mut [WriteBatch]) -> Result<()> {
+    #[inline(always)]
+    fn write<C: Calls>(members: &mut [Member], values: &[f64], writes: &mut [WriteBatch]) -> Result<()> {
         for w in writes {
             for (b, slot) in w.buf.iter_mut().zip(&w.slots) {
                 *b = values[*slot];
             }
             let u = &mut members[w.member];
-            u.instance.set_real(&w.vrs, &w.buf).map_err(|e| fail(format!("instance '{}'", u.name), e))?;
+            if let Err(e) = C::set_real(&mut u.instance, &w.vrs, &w.buf) {
+                return Err(failed(&u.name, None, e));
+            }
         }
         Ok(())
     }
 
     /// Passes outputs to inputs at the current communication point.
-    fn propagate(&mut self) -> Result<()> {
+    #[inline(always)]
+    fn propagate<C: Calls>(&mut self) -> Result<()> {
         for level in &mut self.levels {
-            Self::read(&mut self.members, &mut self.values, &mut level.reads)?;
-            Self::write(&mut self.members, &self.values, &mut level.writes)?;
+            Self::read::<C>(&mut self.members, &mut self.values, &mut level.reads)?;
+            Self::write::<C>(&mut self.members, &self.values, &mut level.writes)?;
         }
         Ok(())
     }
@@ -518,11 +636,31 @@ impl System {
         for u in &mut self.members {
             u.instance.exit_initialization_mode().map_err(|e| fail(format!("instance '{}'", u.name), e))?;
         }
+        // In-process instances without a time limit are called directly;
+        // the results are the same bits either way (only the dispatch differs).
+        let metrics = if self.members.iter_mut().all(|m| m.instance.direct().is_some()) {
+            self.steps::<Direct>(&sim, n, &mut on_sample)?
+        } else {
+            self.steps::<ViaUnit>(&sim, n, &mut on_sample)?
+        };
+        for u in &mut self.members {
+            u.instance.terminate().map_err(|e| fail(format!("instance '{}'", u.name), e))?;
+        }
+        Ok(metrics)
+    }
+
+    /// The communication points t = start … stop of one run, after initialization.
+    fn steps<C: Calls>(
+        &mut self,
+        sim: &Simulation,
+        n: usize,
+        on_sample: &mut impl FnMut(f64, &[f64]),
+    ) -> Result<Metrics> {
         if sim.coupling == Coupling::Jacobi {
             // Settle the connections at t0 as libcosim does (one sweep per FMU),
             // so the first step already sees δ_c(t0) of the initial state.
             for _ in 0..self.members.len() {
-                self.propagate()?;
+                self.propagate::<C>()?;
             }
         }
 
@@ -533,11 +671,11 @@ impl System {
             // Jacobi records what was passed on (outputs before this point's
             // inputs are set); Gauss-Seidel records the settled values.
             if sim.coupling == Coupling::Jacobi {
-                Self::read(&mut self.members, &mut self.values, &mut self.record)?;
-                self.propagate()?;
+                Self::read::<C>(&mut self.members, &mut self.values, &mut self.record)?;
+                self.propagate::<C>()?;
             } else {
-                self.propagate()?;
-                Self::read(&mut self.members, &mut self.values, &mut self.record)?;
+                self.propagate::<C>()?;
+                Self::read::<C>(&mut self.members, &mut self.values, &mut self.record)?;
             }
             for (r, slot) in row.iter_mut().zip(&self.row_slots) {
                 *r = self.values[*slot];
@@ -548,13 +686,10 @@ impl System {
                 break;
             }
             for u in &mut self.members {
-                u.instance
-                    .do_step(t, sim.step, true)
-                    .map_err(|e| fail(format!("instance '{}' at t = {t} s", u.name), e))?;
+                if let Err(e) = C::do_step(&mut u.instance, t, sim.step) {
+                    return Err(failed(&u.name, Some(t), e));
+                }
             }
-        }
-        for u in &mut self.members {
-            u.instance.terminate().map_err(|e| fail(format!("instance '{}'", u.name), e))?;
         }
         Ok(metrics.finish())
     }

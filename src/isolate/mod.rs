@@ -256,6 +256,16 @@ impl Unit {
         Ok(Unit::Local(Box::new(Local { inst, name: name.to_string(), limit })))
     }
 
+    /// The in-process instance, when its calls need no watchdog: the
+    /// master's stepping loop calls it directly (see `master::Hot`).
+    #[inline]
+    pub fn direct(&mut self) -> Option<&mut Instance> {
+        match self {
+            Unit::Local(l) if l.limit.is_none() => Some(&mut l.inst),
+            _ => None,
+        }
+    }
+
     /// Whether this instance runs in a child process.
     pub fn is_isolated(&self) -> bool {
         matches!(self, Unit::Remote(_))

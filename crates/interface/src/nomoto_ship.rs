@@ -188,11 +188,11 @@ impl Model for NomotoShipFmu {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        // The seaway first, on a copy: a refused step changes nothing.
-        let mut waves = self.waves.clone();
-        waves.advance_to(t + h)?;
+        // The seaway is taken only once the ship accepted the step: a
+        // refused step changes nothing.
+        let waves = self.waves.advanced(t + h)?;
         self.ship.step(t, h, self.rudder_command, self.yaw_disturbance)?;
-        self.waves = waves;
+        self.waves.commit(waves);
         self.time = t + h;
         Ok(())
     }

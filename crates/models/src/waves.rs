@@ -187,6 +187,16 @@ pub struct Waves {
     step_map: [[f64; 3]; 2],
 }
 
+/// The seaway one step on, not yet taken: see [`Waves::advanced`].
+#[derive(Clone, Copy, Debug)]
+pub struct WaveAdvance {
+    index: i64,
+    state: [f64; 2],
+    time: f64,
+    /// None when the seaway is off (its outputs stay zero).
+    output: Option<[f64; 3]>,
+}
+
 impl Waves {
     /// The seaway at `origin`, its state drawn from the stationary
     /// distribution (x₁ ~ N(0, q/ω₀²), x₂ ~ N(0, q), q = (K_w·σ)²/(4λω₀)), so
@@ -250,13 +260,28 @@ impl Waves {
 
     /// Advances the seaway to time `t` ≥ the current time. Unchanged on error.
     pub fn advance_to(&mut self, t: f64) -> Result<(), String> {
+        let next = self.advanced(t)?;
+        self.commit(next);
+        Ok(())
+    }
+
+    /// The seaway at time `t` ≥ the current time, to [`commit`](Self::commit)
+    /// once the rest of a step is accepted (so a refused step changes nothing,
+    /// without a copy of the whole seaway).
+    #[inline]
+    pub fn advanced(&self, t: f64) -> Result<WaveAdvance, String> {
         if !t.is_finite() || t < self.time - 1e-9 * self.time.abs().max(1.0) {
             return Err(format!("wave time {t} is not finite or lies before the current time {}", self.time));
         }
         if !self.params.active() {
-            self.time = t;
-            return Ok(());
+            // No seaway and no noise: only the clock moves.
+            return Ok(WaveAdvance { index: self.index, state: self.state, time: t, output: None });
         }
+        self.advanced_active(t)
+    }
+
+    /// [`advanced`](Self::advanced) with the seaway or the sensor noise on.
+    fn advanced_active(&self, t: f64) -> Result<WaveAdvance, String> {
         let target = self.grid_index(t);
         let (mut k, mut x) = (self.index, self.state);
         if self.params.enabled {
@@ -279,9 +304,15 @@ impl Waves {
         if !(x.iter().chain(&now).all(|v| v.is_finite())) {
             return Err(format!("wave state became non-finite at t={t}"));
         }
-        (self.index, self.state, self.time) = (k, x, t);
-        self.output = self.output_at(t, now);
-        Ok(())
+        Ok(WaveAdvance { index: k, state: x, time: t, output: Some(self.output_at(t, now)) })
+    }
+
+    /// Takes the seaway to the time of `next` (from [`advanced`](Self::advanced) on this state).
+    pub fn commit(&mut self, next: WaveAdvance) {
+        (self.index, self.state, self.time) = (next.index, next.state, next.time);
+        if let Some(output) = next.output {
+            self.output = output;
+        }
     }
 
     /// Checks a restored state: parameters, finite values, the clock on the
@@ -337,10 +368,9 @@ impl<P: Plant> Plant for InSeaway<P> {
         self.ship.rudder_angle()
     }
     fn advance(&mut self, t: f64, h: f64, rudder_command: f64) -> Result<(), String> {
-        let mut waves = self.waves.clone();
-        waves.advance_to(t + h)?;
+        let waves = self.waves.advanced(t + h)?;
         self.ship.advance(t, h, rudder_command)?;
-        self.waves = waves;
+        self.waves.commit(waves);
         Ok(())
     }
 }

@@ -74,21 +74,13 @@ pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub(crate) fn step<M: Model>(this: &mut Instance<M>, t: f64, h: f64) -> Result<(), String> {
     // Plain comparisons (NaN fails them all): this runs on every step.
-    if !(t.abs() <= f64::MAX) {
-        return Err(format!("currentCommunicationPoint {t} is not finite"));
-    }
-    if !(h > 0.0 && h <= f64::MAX) {
-        return Err(format!("communicationStepSize {h} must be finite and > 0"));
-    }
-    if (t - this.time).abs() > time_tolerance(this.time) {
-        return Err(format!(
-            "currentCommunicationPoint {t} is not the instance time {} (difference {:e} s)",
-            this.time,
-            t - this.time
-        ));
-    }
-    if !((t + h).abs() <= f64::MAX) {
-        return Err(format!("the step to {t} + {h} leaves the range of time"));
+    if !(t.abs() <= f64::MAX
+        && h > 0.0
+        && h <= f64::MAX
+        && (t - this.time).abs() <= time_tolerance(this.time)
+        && (t + h).abs() <= f64::MAX)
+    {
+        return Err(bad_step(this.time, t, h));
     }
     if this.step_checked != Some(h.to_bits()) {
         this.model.check_step(h)?;
@@ -97,6 +89,24 @@ pub(crate) fn step<M: Model>(this: &mut Instance<M>, t: f64, h: f64) -> Result<(
     this.model.do_step(t, h)?;
     this.time = t + h;
     Ok(())
+}
+
+/// Why a step's time arguments are refused (out of line: the checks above
+/// are the hot path).
+#[cold]
+#[inline(never)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn bad_step(time: f64, t: f64, h: f64) -> String {
+    if !(t.abs() <= f64::MAX) {
+        return format!("currentCommunicationPoint {t} is not finite");
+    }
+    if !(h > 0.0 && h <= f64::MAX) {
+        return format!("communicationStepSize {h} must be finite and > 0");
+    }
+    if (t - time).abs() > time_tolerance(time) {
+        return format!("currentCommunicationPoint {t} is not the instance time {time} (difference {:e} s)", t - time);
+    }
+    format!("the step to {t} + {h} leaves the range of time")
 }
 
 /// `fmi2CancelStep`: steps are synchronous, so there is never one to cancel.

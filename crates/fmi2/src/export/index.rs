@@ -90,6 +90,16 @@ impl VarIndex {
     /// The slot of a value reference the dense index does not hold (made on
     /// the fly for one far beyond it), or the message naming why there is no
     /// such variable.
+    /// The slots of one base type, by value reference (unknown ones are
+    /// `Slot::NONE`: no variable, settable in no phase, out of range).
+    #[inline(always)]
+    pub(crate) fn table(&self, base: BaseType) -> &[Slot] {
+        match self.slots.get(base as usize) {
+            Some(t) => t,
+            None => &[],
+        }
+    }
+
     #[cold]
     #[inline(never)]
     pub(crate) fn slot_slow<M: Model>(&self, base: BaseType, vr: u32) -> Result<Slot, String> {

@@ -90,6 +90,7 @@ pub(crate) type CallResult = Result<fmi2Status, String>;
 /// `c` must be NULL or a component returned by this FMU's `fmi2Instantiate`
 /// (or `fmi3InstantiateCoSimulation`) and not yet freed (the standard's
 /// precondition on every call).
+#[inline(always)]
 pub(crate) unsafe fn call<M: Model>(
     c: fmi2Component,
     function: &'static str,
@@ -111,43 +112,67 @@ pub(crate) unsafe fn call<M: Model>(
         // thread at a time (the standard forbids concurrent calls on one instance).
         let this = unsafe { &mut *inst };
         if this.phase.bit() & allowed == 0 {
-            let msg = format!(
-                "{function} is not allowed in state '{}' (allowed in: {})",
-                this.phase.name_in(this.fmi3),
-                phase_names(allowed, this.fmi3)
-            );
-            this.log(fmi2Status::fmi2Error, Category::Error, || msg);
-            if this.phase != Phase::Fatal {
-                this.phase = Phase::Error;
-            }
-            return fmi2Status::fmi2Error;
+            return refuse_phase(this, function, allowed);
         }
         match body(this) {
             Ok(status) => status,
-            Err(msg) => {
-                this.log(fmi2Status::fmi2Error, Category::Error, || format!("{function}: {msg}"));
-                this.phase = Phase::Error;
-                fmi2Status::fmi2Error
-            }
+            Err(msg) => refuse(this, function, msg),
         }
     }));
-    outcome.unwrap_or_else(|panic| {
-        let what = panic
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| panic.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic".into());
-        // SAFETY: the borrow inside the closure ended with the unwind; the instance
-        // memory itself is still live.
-        let this = unsafe { &mut *inst };
-        this.phase = Phase::Fatal;
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            this.log(fmi2Status::fmi2Fatal, Category::Fatal, || {
-                format!("{function}: internal error (panic: {what}); the instance can only be freed")
-            })
-        }));
-        fmi2Status::fmi2Fatal
-    })
+    match outcome {
+        Ok(status) => status,
+        // SAFETY: the borrow inside the closure ended with the unwind; the
+        // instance memory itself is still live.
+        Err(panic) => panicked(unsafe { &mut *inst }, function, panic),
+    }
+}
+
+/// A function called in a state that does not allow it (kept out of line:
+/// the hot path of [`call`] stays small).
+#[cold]
+#[inline(never)]
+fn refuse_phase<M: Model>(this: &mut Instance<M>, function: &'static str, allowed: u8) -> fmi2Status {
+    let msg = format!(
+        "{function} is not allowed in state '{}' (allowed in: {})",
+        this.phase.name_in(this.fmi3),
+        phase_names(allowed, this.fmi3)
+    );
+    this.log(fmi2Status::fmi2Error, Category::Error, || msg);
+    if this.phase != Phase::Fatal {
+        this.phase = Phase::Error;
+    }
+    fmi2Status::fmi2Error
+}
+
+/// A call its body refused: logged, and the instance in the error state.
+#[cold]
+#[inline(never)]
+fn refuse<M: Model>(this: &mut Instance<M>, function: &'static str, msg: String) -> fmi2Status {
+    this.log(fmi2Status::fmi2Error, Category::Error, || format!("{function}: {msg}"));
+    this.phase = Phase::Error;
+    fmi2Status::fmi2Error
+}
+
+/// A panic inside a call: the instance can only be freed.
+#[cold]
+#[inline(never)]
+fn panicked<M: Model>(
+    this: &mut Instance<M>,
+    function: &'static str,
+    panic: Box<dyn std::any::Any + Send>,
+) -> fmi2Status {
+    let what = panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into());
+    this.phase = Phase::Fatal;
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        this.log(fmi2Status::fmi2Fatal, Category::Fatal, || {
+            format!("{function}: internal error (panic: {what}); the instance can only be freed")
+        })
+    }));
+    fmi2Status::fmi2Fatal
 }
 
 /// `fmi2GetTypesPlatform`.

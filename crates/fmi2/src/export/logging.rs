@@ -103,6 +103,12 @@ impl<M: Model> Instance<M> {
     }
 
     /// Logs a call with its arguments (category `logCalls`).
+    /// Whether calls are being logged (category logEvents/calls on, a logger set).
+    #[inline(always)]
+    pub(crate) fn tracing(&self) -> bool {
+        (self.logger.is_some() || self.logger3.is_some()) && self.enabled[Category::Calls as usize]
+    }
+
     pub(crate) fn trace(&self, message: impl FnOnce() -> String) {
         self.log(fmi2Status::fmi2OK, Category::Calls, message);
     }

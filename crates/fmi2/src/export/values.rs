@@ -6,7 +6,7 @@
 
 use super::args::{slice, slice_mut};
 use super::index::{Slot, lookup, settable};
-use super::instance::{Instance, call};
+use super::instance::{CallResult, Instance, call};
 use super::phase::{Phase, READABLE, WRITABLE};
 use crate::model::{BaseType, Causality, Kind, Model, Variable};
 use crate::types::*;
@@ -201,6 +201,7 @@ fn check_count(nvr: usize, n_values: Option<usize>) -> Result<(), String> {
 ///
 /// # Safety
 /// As for [`get_real`].
+#[inline(always)]
 pub(crate) unsafe fn get_values<M: Model, S: Scalar>(
     c: fmi2Component,
     function: &'static str,
@@ -210,24 +211,12 @@ pub(crate) unsafe fn get_values<M: Model, S: Scalar>(
     n_values: Option<usize>,
 ) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
-        this.trace(|| format!("{function}(nvr={nvr})"));
-        check_count(nvr, n_values)?;
-        // SAFETY: the master passes arrays of nvr elements (or NULL, refused).
-        let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
-        // SAFETY: as above, for the output array.
-        let out = unsafe { slice_mut(value, nvr, "the value array")? };
-        for (r, o) in vrs.iter().zip(out.iter_mut()) {
-            let independent = match this.index.slot(S::BASE, *r) {
-                Some(slot) => slot.independent,
-                None => this.index.slot_slow::<M>(S::BASE, *r).map_err(|e| in_version(function, e))?.independent,
-            };
-            *o = if independent {
-                S::from_value(S::independent(this.time))
-            } else {
-                S::from_value(S::get(&mut this.model, *r))
-            };
+        // SAFETY: forwarded contract (arrays of nvr elements when non-NULL).
+        if unsafe { get_fast(this, vr, nvr, value, n_values) } {
+            return Ok(fmi2Status::fmi2OK);
         }
-        Ok(fmi2Status::fmi2OK)
+        // SAFETY: forwarded contract.
+        unsafe { get_checked(this, function, vr, nvr, value, n_values) }
     };
     // SAFETY: `c` is forwarded under this function's own contract.
     unsafe { call::<M>(c, function, READABLE, body) }
@@ -237,6 +226,7 @@ pub(crate) unsafe fn get_values<M: Model, S: Scalar>(
 ///
 /// # Safety
 /// As for [`get_real`].
+#[inline(always)]
 pub(crate) unsafe fn set_values<M: Model, S: Scalar>(
     c: fmi2Component,
     function: &'static str,
@@ -246,6 +236,138 @@ pub(crate) unsafe fn set_values<M: Model, S: Scalar>(
     n_values: Option<usize>,
 ) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
+        // SAFETY: forwarded contract (arrays of nvr elements when non-NULL).
+        if unsafe { set_fast(this, vr, nvr, value, n_values) } {
+            return Ok(fmi2Status::fmi2OK);
+        }
+        // SAFETY: forwarded contract.
+        unsafe { set_checked(this, function, vr, nvr, value, n_values) }
+    };
+    // SAFETY: `c` is forwarded under this function's own contract.
+    unsafe { call::<M>(c, function, WRITABLE, body) }
+}
+
+/// A get with every check and message (see [`get_values`]).
+///
+/// # Safety
+/// As for [`get_real`].
+#[inline(never)]
+unsafe fn get_checked<M: Model, S: Scalar>(
+    this: &mut Instance<M>,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut S,
+    n_values: Option<usize>,
+) -> CallResult {
+    this.trace(|| format!("{function}(nvr={nvr})"));
+    check_count(nvr, n_values)?;
+    // SAFETY: the master passes arrays of nvr elements (or NULL, refused).
+    let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
+    // SAFETY: as above, for the output array.
+    let out = unsafe { slice_mut(value, nvr, "the value array")? };
+    for (r, o) in vrs.iter().zip(out.iter_mut()) {
+        let independent = match this.index.slot(S::BASE, *r) {
+            Some(slot) => slot.independent,
+            None => this.index.slot_slow::<M>(S::BASE, *r).map_err(|e| in_version(function, e))?.independent,
+        };
+        *o = if independent {
+            S::from_value(S::independent(this.time))
+        } else {
+            S::from_value(S::get(&mut this.model, *r))
+        };
+    }
+    Ok(fmi2Status::fmi2OK)
+}
+
+/// The common case of a get, with nothing to log or refuse: every value
+/// reference a known variable of the type. False sends the call down the
+/// general path, which writes every value again or names what is wrong.
+///
+/// # Safety
+/// As for [`get_real`].
+#[inline(always)]
+unsafe fn get_fast<M: Model, S: Scalar>(
+    this: &mut Instance<M>,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut S,
+    n_values: Option<usize>,
+) -> bool {
+    if nvr == 0 || vr.is_null() || value.is_null() || n_values.is_some_and(|n| n != nvr) || this.tracing() {
+        return false;
+    }
+    // SAFETY: non-NULL and, by the caller's contract, valid for nvr elements.
+    let vrs = unsafe { std::slice::from_raw_parts(vr, nvr) };
+    // SAFETY: as above, writable; it does not alias `vrs` (other types).
+    let out = unsafe { std::slice::from_raw_parts_mut(value, nvr) };
+    let table = this.index.table(S::BASE);
+    for (r, o) in vrs.iter().zip(out.iter_mut()) {
+        // An unknown reference sends the whole call down the general path,
+        // which writes every value again (or refuses the call).
+        let Some(slot) = table.get(*r as usize).filter(|s| s.var.is_some()) else { return false };
+        *o = if slot.independent {
+            S::from_value(S::independent(this.time))
+        } else {
+            S::from_value(S::get(&mut this.model, *r))
+        };
+    }
+    true
+}
+
+/// The common case of a set: every value a settable variable of the type in
+/// its range, with no check of the model's own, nothing to log. False
+/// (nothing changed) sends the call down the general path.
+///
+/// # Safety
+/// As for [`get_real`].
+#[inline(always)]
+unsafe fn set_fast<M: Model, S: Scalar>(
+    this: &mut Instance<M>,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const S,
+    n_values: Option<usize>,
+) -> bool {
+    if nvr == 0 || vr.is_null() || value.is_null() || n_values.is_some_and(|n| n != nvr) || this.tracing() {
+        return false;
+    }
+    // SAFETY: non-NULL and, by the caller's contract, valid for nvr elements.
+    let (vrs, vals) = unsafe { (std::slice::from_raw_parts(vr, nvr), std::slice::from_raw_parts(value, nvr)) };
+    let table = this.index.table(S::BASE);
+    let phase = this.phase.bit();
+    let mut parameters = false;
+    for (r, v) in vrs.iter().zip(vals) {
+        match table.get(*r as usize) {
+            Some(s) if s.settable_in & phase != 0 && !s.model_check && S::in_range(s, v.to_value()) => {
+                parameters |= s.parameter;
+            }
+            _ => return false,
+        }
+    }
+    for (r, v) in vrs.iter().zip(vals) {
+        S::set(&mut this.model, *r, v.to_value());
+    }
+    if parameters {
+        this.step_checked = None;
+    }
+    true
+}
+
+/// A set with every check and message (see [`set_values`]).
+///
+/// # Safety
+/// As for [`get_real`].
+#[inline(never)]
+unsafe fn set_checked<M: Model, S: Scalar>(
+    this: &mut Instance<M>,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const S,
+    n_values: Option<usize>,
+) -> CallResult {
+    {
         check_count(nvr, n_values)?;
         // SAFETY: the master passes arrays of nvr elements (or NULL, refused).
         let vrs = unsafe { slice(vr, nvr, "the value reference array")? };
@@ -280,9 +402,7 @@ pub(crate) unsafe fn set_values<M: Model, S: Scalar>(
             this.step_checked = None;
         }
         Ok(fmi2Status::fmi2OK)
-    };
-    // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, function, WRITABLE, body) }
+    }
 }
 
 #[cold]
