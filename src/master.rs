@@ -211,8 +211,7 @@ struct ReadBatch {
 
 impl ReadBatch {
     fn new(member: usize, vrs: Vec<u32>, slots: Vec<usize>) -> ReadBatch {
-        let start = slots.first().copied().filter(|&s0| slots.iter().enumerate().all(|(i, &s)| s == s0 + i));
-        ReadBatch { member, buf: vec![0.0; vrs.len()], vrs, slots, start }
+        ReadBatch { member, buf: vec![0.0; vrs.len()], vrs, start: contiguous(&slots), slots }
     }
 }
 
@@ -222,6 +221,20 @@ struct WriteBatch {
     vrs: Vec<u32>,
     slots: Vec<usize>,
     buf: Vec<f64>,
+    /// The first slot when `slots` is a contiguous run: the values are then
+    /// passed from `values` in place.
+    start: Option<usize>,
+}
+
+impl WriteBatch {
+    fn new(member: usize, vrs: Vec<u32>, slots: Vec<usize>) -> WriteBatch {
+        WriteBatch { member, buf: vec![0.0; vrs.len()], vrs, start: contiguous(&slots), slots }
+    }
+}
+
+/// The first slot of `slots` when they are consecutive.
+fn contiguous(slots: &[usize]) -> Option<usize> {
+    slots.first().copied().filter(|&s0| slots.iter().enumerate().all(|(i, &s)| s == s0 + i))
 }
 
 /// The reads, then the writes, of one dependency level.
@@ -527,7 +540,7 @@ impl System {
                     .collect(),
                 writes: batches(&writes)
                     .into_iter()
-                    .map(|(member, vrs, slots)| WriteBatch { member, buf: vec![0.0; vrs.len()], vrs, slots })
+                    .map(|(member, vrs, slots)| WriteBatch::new(member, vrs, slots))
                     .collect(),
             });
         }
@@ -552,9 +565,8 @@ impl System {
                 *r = ReadBatch::new(r.member, std::mem::take(&mut r.vrs), slots);
             }
             for w in &mut level.writes {
-                for slot in &mut w.slots {
-                    *slot = perm[*slot];
-                }
+                let slots = w.slots.iter().map(|&s| perm[s]).collect();
+                *w = WriteBatch::new(w.member, std::mem::take(&mut w.vrs), slots);
             }
         }
         Ok(())
@@ -584,10 +596,16 @@ impl System {
     #[inline(always)]
     fn write<C: Calls>(members: &mut [Member], values: &[f64], writes: &mut [WriteBatch]) -> Result<()> {
         for w in writes {
+            let u = &mut members[w.member];
+            if let Some(start) = w.start {
+                if let Err(e) = C::set_real(&mut u.instance, &w.vrs, &values[start..start + w.vrs.len()]) {
+                    return Err(failed(&u.name, None, e));
+                }
+                continue;
+            }
             for (b, slot) in w.buf.iter_mut().zip(&w.slots) {
                 *b = values[*slot];
             }
-            let u = &mut members[w.member];
             if let Err(e) = C::set_real(&mut u.instance, &w.vrs, &w.buf) {
                 return Err(failed(&u.name, None, e));
             }

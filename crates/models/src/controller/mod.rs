@@ -412,10 +412,29 @@ impl Evaluation {
     }
 }
 
-/// Whether every value is finite (one plain loop per slice: chaining the
-/// slices into one iterator made this check a quarter of a step's cost).
+/// Whether every value is finite, without a branch per value: x·0 is ±0 for
+/// a finite x and NaN for ±∞ and NaN, so the sum is 0 exactly when all are
+/// finite (one plain loop per slice: chaining the slices into one iterator
+/// made this check a quarter of a step's cost).
 fn finite_all(xs: &[f64]) -> bool {
-    xs.iter().all(|v| v.is_finite())
+    xs.iter().fold(0.0, |acc, v| acc + v * 0.0) == 0.0
+}
+
+/// Names the first non-finite input (out of line: `advance` checks them all at once).
+#[cold]
+fn non_finite_input(inp: &ControllerInputs) -> String {
+    let named = [
+        ("heading_desired", inp.heading_desired),
+        ("yaw_rate_desired", inp.yaw_rate_desired),
+        ("yaw_accel_desired", inp.yaw_accel_desired),
+        ("heading", inp.heading),
+        ("yaw_rate", inp.yaw_rate),
+        ("rudder_angle", inp.rudder_angle),
+    ];
+    match named.iter().find(|(_, v)| !v.is_finite()) {
+        Some((name, v)) => format!("input {name} = {v} is not finite"),
+        None => "an input is not finite".into(),
+    }
 }
 
 /// Gaussian kernel k(a, b) = exp(−‖a − b‖² / (2σ²)) (eq. 46).
@@ -676,17 +695,16 @@ impl CourseController {
             crate::check_substeps(ts, self.params.filter_step_limit(), MAX_SUBSTEPS)
                 .map_err(|e| format!("law 4 command filter: {e}"))?;
         }
-        for (name, v) in [
-            ("heading_desired", inp.heading_desired),
-            ("yaw_rate_desired", inp.yaw_rate_desired),
-            ("yaw_accel_desired", inp.yaw_accel_desired),
-            ("heading", inp.heading),
-            ("yaw_rate", inp.yaw_rate),
-            ("rudder_angle", inp.rudder_angle),
-        ] {
-            if !v.is_finite() {
-                return Err(format!("input {name} = {v} is not finite"));
-            }
+        let i = inp;
+        if !finite_all(&[
+            i.heading_desired,
+            i.yaw_rate_desired,
+            i.yaw_accel_desired,
+            i.heading,
+            i.yaw_rate,
+            i.rudder_angle,
+        ]) {
+            return Err(non_finite_input(inp));
         }
         let p = &self.params;
         // The tuning works on a copy of the weights in use (2, or 25 with the
