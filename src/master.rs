@@ -163,9 +163,9 @@ impl Calls for ViaUnit {
     }
 }
 
-/// Straight to the importer's instance: every unit of the system is in
-/// process without a time limit (checked before the loop; a unit that is not
-/// falls back to [`ViaUnit`]).
+/// Straight to the importer's instance: only when every unit of the system
+/// is in process without a time limit (checked before the loop); an isolated
+/// unit would still go through [`ViaUnit`].
 struct Direct;
 
 #[cold]
@@ -177,21 +177,21 @@ fn boxed(e: fmi2::import::CallError) -> Box<UnitError> {
 impl Calls for Direct {
     #[inline(always)]
     fn get_real(u: &mut Unit, vr: &[u32], values: &mut [f64]) -> Result<(), Box<UnitError>> {
-        match u.direct() {
+        match u.instance_mut() {
             Some(i) => i.get_real(vr, values).map(|_| ()).map_err(boxed),
             None => ViaUnit::get_real(u, vr, values),
         }
     }
     #[inline(always)]
     fn set_real(u: &mut Unit, vr: &[u32], values: &[f64]) -> Result<(), Box<UnitError>> {
-        match u.direct() {
+        match u.instance_mut() {
             Some(i) => i.set_real(vr, values).map(|_| ()).map_err(boxed),
             None => ViaUnit::set_real(u, vr, values),
         }
     }
     #[inline(always)]
     fn do_step(u: &mut Unit, t: f64, h: f64) -> Result<(), Box<UnitError>> {
-        match u.direct() {
+        match u.instance_mut() {
             Some(i) => i.do_step(t, h, true).map(|_| ()).map_err(boxed),
             None => ViaUnit::do_step(u, t, h),
         }
@@ -656,7 +656,7 @@ impl System {
         }
         // In-process instances without a time limit are called directly;
         // the results are the same bits either way (only the dispatch differs).
-        let metrics = if self.members.iter_mut().all(|m| m.instance.direct().is_some()) {
+        let metrics = if self.members.iter().all(|m| m.instance.is_direct()) {
             self.steps::<Direct>(&sim, n, &mut on_sample)?
         } else {
             self.steps::<ViaUnit>(&sim, n, &mut on_sample)?

@@ -256,13 +256,20 @@ impl Unit {
         Ok(Unit::Local(Box::new(Local { inst, name: name.to_string(), limit })))
     }
 
-    /// The in-process instance, when its calls need no watchdog: the
-    /// master's stepping loop calls it directly (see `master::Hot`).
-    #[inline]
-    pub fn direct(&mut self) -> Option<&mut Instance> {
+    /// Whether calls may go straight to the in-process instance (no child
+    /// process, no watchdog): the master's stepping loop then uses
+    /// [`instance_mut`](Self::instance_mut).
+    pub fn is_direct(&self) -> bool {
+        matches!(self, Unit::Local(l) if l.limit.is_none())
+    }
+
+    /// The in-process instance (None when isolated). Calls made on it bypass
+    /// the time limit: only for a unit that [`is_direct`](Self::is_direct).
+    #[inline(always)]
+    pub fn instance_mut(&mut self) -> Option<&mut Instance> {
         match self {
-            Unit::Local(l) if l.limit.is_none() => Some(&mut l.inst),
-            _ => None,
+            Unit::Local(l) => Some(&mut l.inst),
+            Unit::Remote(_) => None,
         }
     }
 

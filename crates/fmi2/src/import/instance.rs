@@ -222,6 +222,27 @@ impl Instance {
         &self.inner.api
     }
 
+    /// The function name of this instance's version, of an (FMI 2.0, FMI 3.0) pair.
+    #[cold]
+    fn pick(&self, names: (&'static str, &'static str)) -> &'static str {
+        if self.inner.fmi_version() == 3 { names.1 } else { names.0 }
+    }
+
+    /// [`finish`](Self::finish) naming the function of the instance's version.
+    #[inline]
+    fn finish_either(
+        &self,
+        names: (&'static str, &'static str),
+        mark: u64,
+        status: RawStatus,
+    ) -> Result<Fmi2Ok, CallError> {
+        match status {
+            0 => Ok(Fmi2Ok::Ok),
+            1 => Ok(Fmi2Ok::Warning),
+            _ => Err(self.failure(self.pick(names), mark, status)),
+        }
+    }
+
     /// Turns a raw status into the result of a call.
     #[inline]
     fn finish(&self, function: &'static str, mark: u64, status: RawStatus) -> Result<Fmi2Ok, CallError> {
@@ -529,8 +550,11 @@ impl Instance {
     /// `fmi2GetReal` (`fmi3GetFloat64`): `values[i]` receives the variable `vr[i]`.
     #[inline]
     pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result<Fmi2Ok, CallError> {
-        let name = pick!(self, "fmi2GetReal", "fmi3GetFloat64");
-        same_len(name, "values", vr.len(), values.len())?;
+        // The name is picked only for an error: not on the hot path.
+        let names = ("fmi2GetReal", "fmi3GetFloat64");
+        if vr.len() != values.len() {
+            return Err(length_mismatch(self.pick(names), "values", vr.len(), values.len()));
+        }
         let mark = self.env().mark();
         let n = vr.len();
         let s = match self.api() {
@@ -539,14 +563,17 @@ impl Instance {
             // SAFETY: as above.
             Api::Fmi3(f) => unsafe { (f.fmi3GetFloat64)(self.component, vr.as_ptr(), n, values.as_mut_ptr(), n) },
         };
-        self.finish(name, mark, s)
+        self.finish_either(names, mark, s)
     }
 
     /// `fmi2SetReal` (`fmi3SetFloat64`): sets the variable `vr[i]` to `values[i]`.
     #[inline]
     pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<Fmi2Ok, CallError> {
-        let name = pick!(self, "fmi2SetReal", "fmi3SetFloat64");
-        same_len(name, "values", vr.len(), values.len())?;
+        // The name is picked only for an error: not on the hot path.
+        let names = ("fmi2SetReal", "fmi3SetFloat64");
+        if vr.len() != values.len() {
+            return Err(length_mismatch(self.pick(names), "values", vr.len(), values.len()));
+        }
         let mark = self.env().mark();
         let n = vr.len();
         let s = match self.api() {
@@ -555,7 +582,7 @@ impl Instance {
             // SAFETY: as above.
             Api::Fmi3(f) => unsafe { (f.fmi3SetFloat64)(self.component, vr.as_ptr(), n, values.as_ptr(), n) },
         };
-        self.finish(name, mark, s)
+        self.finish_either(names, mark, s)
     }
 
     /// Whether a call on these value references needs the FMI 3.0 Int64
