@@ -280,6 +280,19 @@ unsafe fn get_checked<M: Model, S: Scalar>(
     Ok(fmi2Status::fmi2OK)
 }
 
+/// Whether a get or set may take its fast path: arrays given, counts that
+/// agree, calls not being logged.
+#[inline(always)]
+fn fast_call<M: Model>(
+    this: &Instance<M>,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    values_null: bool,
+    n_values: Option<usize>,
+) -> bool {
+    nvr != 0 && !vr.is_null() && !values_null && n_values.is_none_or(|n| n == nvr) && !this.tracing()
+}
+
 /// The common case of a get, with nothing to log or refuse: every value
 /// reference a known variable of the type. False sends the call down the
 /// general path, which writes every value again or names what is wrong.
@@ -294,7 +307,7 @@ unsafe fn get_fast<M: Model, S: Scalar>(
     value: *mut S,
     n_values: Option<usize>,
 ) -> bool {
-    if nvr == 0 || vr.is_null() || value.is_null() || n_values.is_some_and(|n| n != nvr) || this.tracing() {
+    if !fast_call(this, vr, nvr, value.is_null(), n_values) {
         return false;
     }
     // SAFETY: non-NULL and, by the caller's contract, valid for nvr elements.
@@ -329,7 +342,7 @@ unsafe fn set_fast<M: Model, S: Scalar>(
     value: *const S,
     n_values: Option<usize>,
 ) -> bool {
-    if nvr == 0 || vr.is_null() || value.is_null() || n_values.is_some_and(|n| n != nvr) || this.tracing() {
+    if !fast_call(this, vr, nvr, value.is_null(), n_values) {
         return false;
     }
     // SAFETY: non-NULL and, by the caller's contract, valid for nvr elements.
