@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{9a49cd1f-eaec-5dc7-951b-80187828367b}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{b0a3a7ba-32bb-5e04-b131-cdfe5c2e3ec9}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -313,6 +313,10 @@
     <!-- index 70 -->
     <ScalarVariable name="yaw_bias_estimate" valueReference="99" description="Wave filter: estimated bias b̂ of T·r&apos; + b = K·δ (the yaw damping, model error and slow disturbances; 0 when off)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="wave_filter_derive_gains" valueReference="100" description="Wave filter: true = bandwidth sqrt(wave_filter_peak_frequency / T) and rate gain 1/T from the nominal T (wave_filter_bandwidth and wave_filter_rate_gain unused), false = those two as set" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -201,13 +201,10 @@ pub struct WaveRow {
     pub lf_error_change: f64,
 }
 
-/// The wave filter of each ship: the start values on the NomotoShip,
-/// [`WaveFilterParams::SLOW_SHIP`] on the Mariner.
-pub fn wave_filter_for(ship: Ship) -> WaveFilterParams {
-    match ship {
-        Ship::Nomoto => WaveFilterParams { enabled: true, ..WaveFilterParams::OFF },
-        Ship::Mariner => WaveFilterParams::SLOW_SHIP,
-    }
+/// The wave filter of the study on either ship: its start values (the gains
+/// derived from the controller's nominal T), switched on.
+pub fn wave_filter_for(_ship: Ship) -> WaveFilterParams {
+    WaveFilterParams { enabled: true, ..WaveFilterParams::OFF }
 }
 
 /// The scenario of the wave study: a 20° turn through HeadingReference mode 3
@@ -576,8 +573,8 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
          keeping; the ship FMUs' seaway switched on (ω₀ = {} rad/s, λ = {}, K_w·σ = {} rad·s^-1/2: ψ_w ≈ {:.2}° RMS) \
          and a {:.1}° RMS compass noise; each ship with its FMU's steering gear (NomotoShip: none, the paper's; \
          MarinerShip: 40°, 5 °/s); NomotoShip 400 s at 0.01 s, MarinerShip 800 s at 0.1 s. The same law and gains \
-         without and with `wave_filter_enabled` (NomotoShip: the filter's start values; MarinerShip: ζ_n = 1, \
-         ω_o = 0.1 rad/s, l_r = 0). *LF error* = RMS of ψ_d − ψ with the low-frequency heading ψ \
+         without and with `wave_filter_enabled`, every other filter parameter at its start value on both ships (the \
+         gains derived from the nominal T: ω_o = √(ω₀/T), l_r = 1/T). *LF error* = RMS of ψ_d − ψ with the low-frequency heading ψ \
          (`heading_low_frequency`). *Meets* = both cuts ≥ 50 % and the LF error up by at most 20 %.\n",
         sea.peak_frequency,
         sea.damping,

@@ -273,6 +273,9 @@ fmi2::fmu_variables! {
     YAW_BIAS_ESTIMATE = 99: real via feedthrough("yaw_bias_estimate", "Wave filter: estimated bias b̂ of T·r' + b = K·δ (the yaw damping, model error and slow disturbances; 0 when off)", MEASUREMENTS)
         .unit(units::RAD_PER_S)
         => get(m.estimate()[4]);
+    WAVE_FILTER_DERIVE_GAINS = 100: boolean("wave_filter_derive_gains", "Wave filter: true = bandwidth sqrt(wave_filter_peak_frequency / T) and rate gain 1/T from the nominal T (wave_filter_bandwidth and wave_filter_rate_gain unused), false = those two as set")
+        .parameter().bool_start(P.wave_filter.derive_gains)
+        => field(m.controller.params.wave_filter.derive_gains);
 }
 
 /// CourseController as an FMU: the controller, its held inputs, and the

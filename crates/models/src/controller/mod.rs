@@ -246,7 +246,7 @@ impl ControllerParams {
         if self.filter_margin > 1.0 {
             return Err(format!("parameter filter_margin = {} must be <= 1", self.filter_margin));
         }
-        self.wave_filter.validate()?;
+        self.wave_filter.validate_with(self.t)?;
         if self.alpha < 0.0 && self.law == Law::SvmL2Filtered {
             return Err(format!("parameter alpha = {} must be >= 0 for law 4", self.alpha));
         }

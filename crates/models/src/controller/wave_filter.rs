@@ -29,7 +29,10 @@
 //! ship is open-loop unstable (c_r = −2) while the controller's nominal model
 //! is stable. Gains: the three poles of the linearised heading/rate/bias
 //! error at −ω_o (l₁ = 3ω_o, l₂ = 3ω_o², l₃ = ω_o³·T); the notch's ω_c is
-//! l₁. Fossen & Strand's observer uses the compass alone; with it alone the
+//! l₁. By default (`derive_gains`) ω_o and l_r follow from the controller's
+//! nominal T and the wave model's ω₀ (see [`WaveFilterParams::gains`]), so
+//! that one switch suits ships as different as the paper's (T ≈ 10 s) and
+//! the Mariner (T ≈ 64 s). Fossen & Strand's observer uses the compass alone; with it alone the
 //! loop of the paper's gains on the unstable ship is not stable for any ω_o
 //! (the linearised closed loop has a pole at +0.04 1/s), so the measured yaw
 //! rate corrects r̂ with the small gain l_r against what the wave model
@@ -61,10 +64,26 @@ pub struct WaveFilterParams {
     pub bandwidth: f64,
     /// Gain l_r of the yaw-rate correction (1/s), ≥ 0.
     pub rate_gain: f64,
+    /// Whether ω_o and l_r are derived from the nominal T and ω₀
+    /// ([`WaveFilterParams::gains`]) instead of `bandwidth` and `rate_gain`.
+    pub derive_gains: bool,
+}
+
+/// The gains the observer runs with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gains {
+    /// Bandwidth ω_o of the low-frequency estimate (rad/s).
+    pub bandwidth: f64,
+    /// Relative damping ζ_n of the notch (-).
+    pub notch_damping: f64,
+    /// Gain l_r of the yaw-rate correction (1/s).
+    pub rate_gain: f64,
 }
 
 impl WaveFilterParams {
-    /// Off; tuned for the paper's ship in the ships' typical seaway
+    /// Off, with the gains derived from the nominal model
+    /// ([`WaveFilterParams::gains`]). The explicit gains, used with
+    /// `derive_gains = false`, are those hand-tuned for the paper's ship in the ships' typical seaway
     /// (ω₀ = 0.8 rad/s, λ = 0.1): ζ_n = 0.3, ω_o = 0.2 rad/s, l_r = 0.1 1/s,
     /// the best of a grid over ω_o ∈ [0.1, 0.3], ζ_n ∈ [0.3, 2],
     /// l_r ∈ [0, 0.2] for the linearised loops of PD and of law 1's gains
@@ -79,6 +98,7 @@ impl WaveFilterParams {
         notch_damping: 0.3,
         bandwidth: 0.2,
         rate_gain: 0.1,
+        derive_gains: true,
     };
 
     /// The same grid's best for the Mariner (T ≈ 64 s, stable): ζ_n = 1,
@@ -91,7 +111,53 @@ impl WaveFilterParams {
         notch_damping: 1.0,
         bandwidth: 0.1,
         rate_gain: 0.0,
+        derive_gains: false,
     };
+
+    /// The gains for a nominal time constant `t` (s). With `derive_gains`:
+    ///
+    /// ```text
+    /// ω_o = √(ω₀ / T)      l_r = 1 / T      (ζ_n as set)
+    /// ```
+    ///
+    /// Reason: the estimate must pass the low-frequency motion, whose scale is
+    /// the ship's corner frequency 1/T (an autopilot's loop works at a few
+    /// times it), and stop the waves at ω₀. The geometric mean of the two is
+    /// equally far (the factor √(ω₀·T)) from both on a log scale: 0.28 rad/s
+    /// for the paper's ship (T = 10.31 s), 0.11 rad/s for the Mariner
+    /// (T = 64.45 s), in a seaway of ω₀ = 0.8 rad/s. The yaw-rate
+    /// correction as strong as the ship's own linear damping 1/T gives the
+    /// open-loop unstable paper ship the damping the loop needs (without it
+    /// the linearised loop has a pole at +0.04 1/s), and stays weak on a slow
+    /// ship, where a fixed 0.1 1/s would pass the wave yaw rate to the
+    /// rudder (measured on the Mariner with ζ_n = 0.3, ω_o = 0.1 rad/s: the
+    /// PD loop's rudder-rate cut is 69 % with l_r = 0, 35 % with
+    /// l_r = 0.1 1/s). Hand tuning found the same region: ω_o = 0.2,
+    /// l_r = 0.1 for the paper ship; ω_o = 0.1, l_r = 0 for the Mariner.
+    pub fn gains(&self, t: f64) -> Gains {
+        if self.derive_gains {
+            Gains { bandwidth: math::sqrt(self.peak_frequency / t), notch_damping: self.notch_damping, rate_gain: 1.0 / t }
+        } else {
+            Gains { bandwidth: self.bandwidth, notch_damping: self.notch_damping, rate_gain: self.rate_gain }
+        }
+    }
+
+    /// With the filter enabled and derived gains, refuses a nominal T for
+    /// which ω_o = √(ω₀/T) would not be below ω₀ (ω₀·T ≤ 1: the waves are
+    /// not faster than the ship).
+    pub fn validate_with(&self, t: f64) -> Result<(), String> {
+        self.validate()?;
+        if self.enabled && self.derive_gains && !(self.peak_frequency * t > 1.0) {
+            return Err(format!(
+                "wave_filter_derive_gains: the derived bandwidth sqrt(wave_filter_peak_frequency / T) = {} is not below \
+                 wave_filter_peak_frequency = {} (T = {t} s): the waves are not faster than the ship; set the gains \
+                 with wave_filter_derive_gains = false",
+                math::sqrt(self.peak_frequency / t),
+                self.peak_frequency
+            ));
+        }
+        Ok(())
+    }
 
     /// Checks the parameters; the message names the offending one.
     pub fn validate(&self) -> Result<(), String> {
@@ -139,12 +205,12 @@ pub(super) fn estimated(inp: &ControllerInputs, x: &State) -> ControllerInputs {
 
 /// The observer's right-hand side for the measured heading y, yaw rate y_r
 /// and rudder angle δ.
-fn rhs(p: &ControllerParams, x: &State, y: f64, y_r: f64, delta: f64) -> State {
+fn rhs(p: &ControllerParams, g: &Gains, x: &State, y: f64, y_r: f64, delta: f64) -> State {
     let f = &p.wave_filter;
-    let (w0, lam, wo) = (f.peak_frequency, f.damping, f.bandwidth);
+    let (w0, lam, wo) = (f.peak_frequency, f.damping, g.bandwidth);
     let (l1, l2, l3) = (3.0 * wo, 3.0 * wo * wo, math::powi(wo, 3) * p.t);
-    let k1 = -2.0 * (f.notch_damping - lam) * l1 / w0;
-    let k2 = 2.0 * w0 * (f.notch_damping - lam);
+    let k1 = -2.0 * (g.notch_damping - lam) * l1 / w0;
+    let k2 = 2.0 * w0 * (g.notch_damping - lam);
     let [x1, x2, psi, r, b] = *x;
     let innovation = y - psi - x2;
     let wave_rate = -w0 * w0 * x1 - 2.0 * lam * w0 * x2;
@@ -152,7 +218,7 @@ fn rhs(p: &ControllerParams, x: &State, y: f64, y_r: f64, delta: f64) -> State {
         x2 + k1 * innovation,
         wave_rate + k2 * innovation,
         r + l1 * innovation,
-        (p.k * delta - b) / p.t + l2 * innovation + f.rate_gain * (y_r - r - wave_rate),
+        (p.k * delta - b) / p.t + l2 * innovation + g.rate_gain * (y_r - r - wave_rate),
         -l3 * innovation,
     ]
 }
@@ -163,13 +229,14 @@ pub(super) fn advance(p: &ControllerParams, x: &State, inp: &ControllerInputs, t
     let n = substep_count(ts, MAX_STEP);
     let h = ts / n as f64;
     let (y, y_r, delta) = (inp.heading, inp.yaw_rate, inp.rudder_angle);
+    let g = p.wave_filter.gains(p.t);
     let axpy = |x: &State, s: f64, k: &State| -> State { std::array::from_fn(|i| x[i] + s * k[i]) };
     let mut x = *x;
     for _ in 0..n {
-        let k1 = rhs(p, &x, y, y_r, delta);
-        let k2 = rhs(p, &axpy(&x, 0.5 * h, &k1), y, y_r, delta);
-        let k3 = rhs(p, &axpy(&x, 0.5 * h, &k2), y, y_r, delta);
-        let k4 = rhs(p, &axpy(&x, h, &k3), y, y_r, delta);
+        let k1 = rhs(p, &g, &x, y, y_r, delta);
+        let k2 = rhs(p, &g, &axpy(&x, 0.5 * h, &k1), y, y_r, delta);
+        let k3 = rhs(p, &g, &axpy(&x, 0.5 * h, &k2), y, y_r, delta);
+        let k4 = rhs(p, &g, &axpy(&x, h, &k3), y, y_r, delta);
         x = std::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
     }
     x
@@ -203,13 +270,19 @@ mod tests {
 
     #[test]
     fn the_notch_removes_the_wave_frequency_and_passes_the_low_frequency() {
-        // (filter, largest share of the wave's heading and of its rate that may
-        // reach ψ̂ and r̂): the start values' narrow notch (ζ_n = 0.3), kept
-        // narrow for the loop's phase on the unstable ship, and the slow
-        // ship's wide one.
+        // (filter, nominal T, largest share of the wave's heading and of its
+        // rate that may reach ψ̂ and r̂): the explicit narrow notch (ζ_n = 0.3),
+        // kept narrow for the loop's phase on the unstable ship, the slow
+        // ship's wide one, and the derived gains (start values) for both ships.
         let start = WaveFilterParams { enabled: true, ..WaveFilterParams::OFF };
-        for (filter, heading_share, rate_share) in [(start, 0.3, 0.12), (WaveFilterParams::SLOW_SHIP, 0.1, 0.03)] {
-            let p = ControllerParams { wave_filter: filter.clone(), ..Default::default() };
+        let explicit = WaveFilterParams { derive_gains: false, ..start.clone() };
+        for (filter, t, heading_share, rate_share) in [
+            (explicit, 10.31, 0.3, 0.12),
+            (WaveFilterParams::SLOW_SHIP, 10.31, 0.1, 0.03),
+            (start.clone(), 10.31, 0.35, 0.15),
+            (start, 64.45, 0.2, 0.05),
+        ] {
+            let p = ControllerParams { wave_filter: filter.clone(), t, ..Default::default() };
             let w0 = filter.peak_frequency;
             // A slow heading change plus a 2° oscillation at ω₀, with δ = 0: the
             // model knows nothing of the turn, the bias must take it up.
@@ -223,10 +296,12 @@ mod tests {
             let err = tail.iter().map(|s| (s.1 - slow(s.0)).abs()).fold(0.0, f64::max);
             let rate = tail.iter().map(|s| (s.2 - slow_rate(s.0)).abs()).fold(0.0, f64::max);
             let (h, r) = (err / amplitude, rate / (amplitude * w0));
+            let g = filter.gains(t);
             println!(
-                "ζ_n = {}, ω_o = {}: {:.1} % of the wave heading, {:.1} % of its rate pass",
-                filter.notch_damping,
-                filter.bandwidth,
+                "T = {t}, ζ_n = {}, ω_o = {:.3}, l_r = {:.3}: {:.1} % of the wave heading, {:.1} % of its rate pass",
+                g.notch_damping,
+                g.bandwidth,
+                g.rate_gain,
                 100.0 * h,
                 100.0 * r
             );
@@ -261,6 +336,28 @@ mod tests {
             ten = advance(&p, &ten, &inp, 0.01);
         }
         assert!((0..5).all(|i| (one[i] - ten[i]).abs() < 1e-15), "{one:?} vs {ten:?}");
+    }
+
+    #[test]
+    fn derived_gains_follow_the_nominal_time_constant() {
+        let f = WaveFilterParams { enabled: true, ..WaveFilterParams::OFF };
+        assert!(f.derive_gains, "the start value derives the gains");
+        for t in [10.31, 64.45] {
+            let g = f.gains(t);
+            assert!((g.bandwidth - (0.8 / t).sqrt()).abs() < 1e-15 && (g.rate_gain - 1.0 / t).abs() < 1e-15);
+            assert_eq!(g.notch_damping, f.notch_damping);
+            // Between the ship's corner frequency and the waves, equally far from both.
+            assert!(1.0 / t < g.bandwidth && g.bandwidth < f.peak_frequency);
+            assert!((g.bandwidth * t - f.peak_frequency / g.bandwidth).abs() < 1e-12);
+        }
+        // Explicit gains are used as set.
+        let set = WaveFilterParams { derive_gains: false, ..f.clone() };
+        assert_eq!(set.gains(64.45), Gains { bandwidth: 0.2, notch_damping: 0.3, rate_gain: 0.1 });
+        // A ship as fast as the waves has no derived filter: refused by name, only when it is used.
+        assert!(f.validate_with(1.0).unwrap_err().contains("wave_filter_derive_gains"));
+        assert!(WaveFilterParams { enabled: false, ..f.clone() }.validate_with(1.0).is_ok());
+        assert!(set.validate_with(1.0).is_ok());
+        assert!(f.validate_with(10.31).is_ok());
     }
 
     #[test]
