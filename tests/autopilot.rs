@@ -136,6 +136,20 @@ fn bad_sea_parameters_are_refused_by_name() {
     c.enter_initialization_mode().unwrap();
     // A notch needs ζ_n > λ: refused as a joint check, the instance keeps its values.
     assert!(c.set_real_by_name("wave_filter_notch_damping", 0.05).is_err());
+    // The derived gains (start value) need waves faster than the ship: ω₀·T > 1.
+    let mut c = ctrl.instantiate("bad", false).unwrap();
+    c.setup_experiment(None, 0.0, None).unwrap();
+    c.enter_initialization_mode().unwrap();
+    assert!(c.get_boolean_by_name("wave_filter_derive_gains").unwrap());
+    c.set_boolean_by_name("wave_filter_enabled", true).unwrap();
+    assert!(c.set_real_by_name("T", 1.0).is_err());
+    // With the gains as set, the same T is fine.
+    let mut c = ctrl.instantiate("ok", false).unwrap();
+    c.setup_experiment(None, 0.0, None).unwrap();
+    c.enter_initialization_mode().unwrap();
+    c.set_boolean_by_name("wave_filter_enabled", true).unwrap();
+    c.set_boolean_by_name("wave_filter_derive_gains", false).unwrap();
+    c.set_real_by_name("T", 1.0).unwrap();
 }
 
 #[test]
@@ -247,4 +261,34 @@ fn the_wave_filter_example_through_the_fmus_is_the_in_process_run() {
         .fold(0.0, f64::max);
     println!("waves + filter through the FMUs vs in-process: max difference {worst:e} rad");
     assert!(worst < 1e-9);
+}
+
+#[test]
+fn law4_in_waves_loses_its_heading_to_its_own_rate_budget_and_its_svm() {
+    // The diagnosis EXPERIMENTS.md ("Law 4 in waves: what breaks it") gives:
+    // without the filter, law 4 at its start values wanders on the NomotoShip;
+    // taking out its SVM or its own 2 °/s rate budget each brings the LF
+    // heading error down by more than half.
+    use autopilot::{Law4Variant, law4_wave_row};
+    let stored = stored();
+    let mut lf = std::collections::HashMap::new();
+    for v in Law4Variant::ALL {
+        let row = law4_wave_row(Ship::Nomoto, v, 1);
+        let old = stored.law4_waves.iter().find(|r| r.ship == Ship::Nomoto && r.variant == v).expect("stored row");
+        close(row.without.lf_heading_rmse_deg, old.without.lf_heading_rmse_deg, &format!("{v:?} without"));
+        close(row.with.rudder_rate_rms_deg_s, old.with.rudder_rate_rms_deg_s, &format!("{v:?} with"));
+        println!(
+            "NomotoShip law 4 {v:?}: LF {:.3}° → {:.3}°, RMS rate {:.3} → {:.3} °/s",
+            row.without.lf_heading_rmse_deg,
+            row.with.lf_heading_rmse_deg,
+            row.without.rudder_rate_rms_deg_s,
+            row.with.rudder_rate_rms_deg_s
+        );
+        lf.insert(v, row.without.lf_heading_rmse_deg);
+    }
+    let start = lf[&Law4Variant::StartValues];
+    assert!(lf[&Law4Variant::SvmOff] < 0.5 * start && lf[&Law4Variant::NoRateBudget] < 0.5 * start, "{lf:?}");
+    // Its own rate budget is what saturates: at start values the RMS rudder rate sits at the filter's limit.
+    let row = stored.waves.iter().find(|r| r.ship == Ship::Nomoto && r.law == 4).expect("law 4 row");
+    assert!(row.without.rudder_rate_rms_deg_s > 0.9 * 2.0, "{row:?}");
 }

@@ -185,3 +185,28 @@ fn law4_at_its_start_values_converges_everywhere_and_beats_the_paper_laws() {
         close(new.tail_deg, old.tail_deg, &format!("law {} tail at ψ(0) = 10°", old.law));
     }
 }
+
+#[test]
+fn law4_from_a_10_degree_start_is_the_transient_of_its_heading_stage() {
+    // EXPERIMENTS.md "Law 4 from ψ(0) = 10°": the variants recomputed, the
+    // start values' row is the summary's, and a stronger heading term (w)
+    // speeds the start transient.
+    use helmsman::experiment::start_values::{self, Group, PAPER_START_VARIANTS};
+    let results = stored();
+    let st = &results.start_values;
+    let scenarios = start_values::scenarios(st.cases);
+    assert_eq!(st.paper_start_variants.len(), PAPER_START_VARIANTS.len());
+    for (v, old) in PAPER_START_VARIANTS.iter().zip(&st.paper_start_variants).filter(|(v, _)| v.0 == 1.0) {
+        let new = start_values::paper_start_variant(&results.mismatches[..st.cases], &scenarios, &st.runs, *v);
+        close(new.median_deg, old.median_deg, "w = 1 median");
+        close(new.p90_deg, old.p90_deg, "w = 1 p90");
+        assert_eq!(new.converged, old.converged);
+    }
+    let law4 = st.summary.iter().find(|s| s.group == Group::PaperStart && s.law == 4 && s.svm_enabled).unwrap();
+    let first = &st.paper_start_variants[0];
+    assert_eq!((first.heading_weight, first.lambda), (0.35, 0.1), "the start values first");
+    assert_eq!((first.median_deg, first.total), (law4.median_common_deg, law4.common));
+    let by_w: Vec<f64> = st.paper_start_variants.iter().filter(|v| v.lambda == 0.1).map(|v| v.median_deg).collect();
+    println!("law 4 from ψ(0) = 10°, median over w = 0.35, 0.6, 1: {by_w:?}");
+    assert!(by_w.windows(2).all(|w| w[1] < w[0]), "{by_w:?}");
+}

@@ -255,7 +255,11 @@ fn wave_run_of(samples: &Result<Vec<AutopilotSample>, String>, h: f64) -> WaveRu
 /// gear of its FMU's start values: none on the NomotoShip (the paper's),
 /// 40°, 5 °/s on the MarinerShip (the source's).
 pub fn wave_run(ship: Ship, law: i32, filter: bool, seed: i32) -> (WaveRun, Vec<AutopilotSample>) {
-    let s = wave_scenario(ship, law, filter);
+    wave_run_with(wave_scenario(ship, law, filter), ship, seed)
+}
+
+/// [`wave_run`] of the scenario `s` (a [`wave_scenario`], its controller changed).
+fn wave_run_with(s: ClosedLoopScenario, ship: Ship, seed: i32) -> (WaveRun, Vec<AutopilotSample>) {
     let sea = study_seaway(seed);
     let res = match ship {
         Ship::Nomoto => {
@@ -282,6 +286,67 @@ pub fn wave_row(ship: Ship, law: i32, seed: i32) -> (WaveRow, [Vec<AutopilotSamp
         with,
     };
     (row, [a, b])
+}
+
+/// Law 4 in the wave study with one thing changed, to show what breaks it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Law4Variant {
+    /// Its start values (the wave study's row).
+    StartValues,
+    /// `svm_enabled = false`.
+    SvmOff,
+    /// `filter_rudder_rate_limit` = 20 °/s: no rate budget of its own below the ship's.
+    NoRateBudget,
+    /// Both.
+    SvmOffNoRateBudget,
+}
+
+impl Law4Variant {
+    /// In table order.
+    pub const ALL: [Law4Variant; 4] =
+        [Law4Variant::StartValues, Law4Variant::SvmOff, Law4Variant::NoRateBudget, Law4Variant::SvmOffNoRateBudget];
+
+    fn label(self) -> &'static str {
+        match self {
+            Law4Variant::StartValues => "start values",
+            Law4Variant::SvmOff => "svm_enabled = false",
+            Law4Variant::NoRateBudget => "filter_rudder_rate_limit = 20 °/s",
+            Law4Variant::SvmOffNoRateBudget => "both",
+        }
+    }
+
+    fn apply(self, c: &mut ControllerParams) {
+        if matches!(self, Law4Variant::SvmOff | Law4Variant::SvmOffNoRateBudget) {
+            c.svm_enabled = false;
+        }
+        if matches!(self, Law4Variant::NoRateBudget | Law4Variant::SvmOffNoRateBudget) {
+            c.filter_rudder_rate_limit = 20.0 * DEG_TO_RAD;
+        }
+    }
+}
+
+/// One row of the law-4 wave ablation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Law4WaveRow {
+    /// Ship.
+    pub ship: Ship,
+    /// What is changed.
+    pub variant: Law4Variant,
+    /// Without the wave filter.
+    pub without: WaveRun,
+    /// With it.
+    pub with: WaveRun,
+}
+
+/// Law 4 in the wave study on `ship` with `variant`, without and with the filter.
+pub fn law4_wave_row(ship: Ship, variant: Law4Variant, seed: i32) -> Law4WaveRow {
+    let run = |filter: bool| {
+        let mut s = wave_scenario(ship, 4, filter);
+        variant.apply(&mut s.controller);
+        wave_run_with(s, ship, seed).0
+    };
+    Law4WaveRow { ship, variant, without: run(false), with: run(true) }
 }
 
 // ---------------------------------------------------------------- turns --
@@ -422,6 +487,9 @@ pub struct AutopilotResults {
     pub waves: Vec<WaveRow>,
     /// Turn study.
     pub turns: Vec<Turn>,
+    /// Law 4 in waves with its SVM and its own rate budget taken out, both ships.
+    #[serde(default)]
+    pub law4_waves: Vec<Law4WaveRow>,
 }
 
 /// The runs the figures show.
@@ -458,9 +526,13 @@ pub fn compute(seed: u64) -> (AutopilotResults, AutopilotRuns) {
             })
         })
         .collect();
+    let law4_jobs: Vec<(Ship, Law4Variant)> =
+        [Ship::Nomoto, Ship::Mariner].iter().flat_map(|&s| Law4Variant::ALL.map(|v| (s, v))).collect();
+    let law4_waves = law4_jobs.par_iter().map(|&(s, v)| law4_wave_row(s, v, sea_seed)).collect();
     let results = AutopilotResults {
         waves: wave.iter().map(|(r, _)| r.clone()).collect(),
         turns: turns.iter().map(|(t, _)| t.clone()).collect(),
+        law4_waves,
     };
     let runs = AutopilotRuns {
         waves: wave.into_iter().map(|(r, x)| (r.ship, r.law, x)).collect(),
@@ -611,6 +683,7 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
         let laws = if laws.is_empty() { "none".to_string() } else { laws.join(", ") };
         let _ = writeln!(o, "\n{}: the wave filter meets the criterion with law(s) {laws}.", ship_label(ship));
     }
+    law4_wave_report(o, r);
     for ship in [Ship::Nomoto, Ship::Mariner] {
         let _ = writeln!(o, "\n![waves, {}]({figures}/waves-{}.svg)", ship_label(ship), stem(ship));
     }
@@ -677,4 +750,67 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
         );
     }
     let _ = writeln!(o, "\n![turns]({figures}/turns.svg)\n");
+}
+
+/// The law-4 wave ablation's table and what it shows.
+fn law4_wave_report(o: &mut String, r: &AutopilotResults) {
+    use std::fmt::Write as _;
+    if r.law4_waves.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        o,
+        "\n### Law 4 in waves: what breaks it\n\nLaw 4 keeps its rudder inside its own command filter's rate limit R = \
+         `filter_rudder_rate_limit` (2 °/s, for the ±35°, 2.3 °/s gear). In the seaway its demand at the wave \
+         frequency alone asks for more than R, so the filter is rate-saturated nearly all the time (RMS rudder rate \
+         ≈ R above) and the low-frequency part of the command is lost: the compensating signals χ take up the \
+         deficit, the compensated errors the law and its tuning see stay small, and the heading wanders. The same \
+         study with one thing changed (LF error, RMS rudder rate, mean |δ|; without → with the wave filter; \
+         [docs/law4.md](docs/law4.md), *Law 4 in a seaway*):\n"
+    );
+    let _ = writeln!(
+        o,
+        "| ship | law 4 with | LF error [deg] | RMS dδ/dt [deg/s] | mean \\|δ\\| [deg] | filter meets the criterion |"
+    );
+    let _ = writeln!(o, "|---|---|---|---|---|---|");
+    for w in &r.law4_waves {
+        let row = WaveRow {
+            ship: w.ship,
+            law: 4,
+            rudder_rate_cut: 1.0 - w.with.rudder_rate_rms_deg_s / w.without.rudder_rate_rms_deg_s,
+            mean_rudder_cut: 1.0 - w.with.mean_abs_rudder_deg / w.without.mean_abs_rudder_deg,
+            lf_error_change: w.with.lf_heading_rmse_deg / w.without.lf_heading_rmse_deg - 1.0,
+            without: w.without.clone(),
+            with: w.with.clone(),
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.3} → {:.3} | {:.3} → {:.3} | {:.3} → {:.3} | {} |",
+            ship_label(w.ship),
+            w.variant.label(),
+            w.without.lf_heading_rmse_deg,
+            w.with.lf_heading_rmse_deg,
+            w.without.rudder_rate_rms_deg_s,
+            w.with.rudder_rate_rms_deg_s,
+            w.without.mean_abs_rudder_deg,
+            w.with.mean_abs_rudder_deg,
+            if wave_row_meets(&row) { "yes" } else { "no" }
+        );
+    }
+    let get = |ship, v| r.law4_waves.iter().find(|w| w.ship == ship && w.variant == v);
+    for ship in [Ship::Nomoto, Ship::Mariner] {
+        if let (Some(a), Some(b), Some(c)) =
+            (get(ship, Law4Variant::StartValues), get(ship, Law4Variant::SvmOff), get(ship, Law4Variant::NoRateBudget))
+        {
+            let _ = writeln!(
+                o,
+                "\n{}: without the filter, law 4's LF error is {:.2}° at its start values, {:.2}° with its SVM off, \
+                 {:.2}° without its own rate budget.",
+                ship_label(ship),
+                a.without.lf_heading_rmse_deg,
+                b.without.lf_heading_rmse_deg,
+                c.without.lf_heading_rmse_deg
+            );
+        }
+    }
 }

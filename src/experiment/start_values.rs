@@ -164,6 +164,60 @@ pub struct StartValueStudy {
     pub summary: Vec<Summary>,
     /// The steering-gear study at start values.
     pub steering_gear: Vec<GearStudyRow>,
+    /// Law 4 from ψ(0) = 10° with a faster heading stage, on the common cases.
+    #[serde(default)]
+    pub paper_start_variants: Vec<PaperStartVariant>,
+}
+
+/// Law 4 on the ψ(0) = 10° scenarios where laws 1–3 converge, with its
+/// heading weight w and the heading-stage rate λ changed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PaperStartVariant {
+    /// w (`heading_weight`).
+    pub heading_weight: f64,
+    /// λ (`lambda`).
+    pub lambda: f64,
+    /// Scenarios (the common ones of the group).
+    pub total: usize,
+    /// Of which law 4 converged on.
+    pub converged: usize,
+    /// Median heading RMSE (deg).
+    pub median_deg: f64,
+    /// p90 (deg).
+    pub p90_deg: f64,
+}
+
+/// (w, λ) of the ψ(0) = 10° variants: the start values first.
+pub const PAPER_START_VARIANTS: [(f64, f64); 5] = [(0.35, 0.1), (0.6, 0.1), (1.0, 0.1), (0.35, 0.125), (0.35, 0.15)];
+
+/// Law 4 on the group's common scenarios with (w, λ) changed.
+pub fn paper_start_variant(
+    cases: &[Mismatch],
+    scenarios: &[Scenario],
+    runs: &[ContenderRuns],
+    (w, lambda): (f64, f64),
+) -> PaperStartVariant {
+    let paper: Vec<&ContenderRuns> = runs.iter().filter(|r| r.law <= 3).collect();
+    let common: Vec<usize> = (0..scenarios.len())
+        .filter(|&i| Group::PaperStart.holds(&scenarios[i].task) && paper.iter().all(|r| r.converged(i)))
+        .collect();
+    let r: Vec<(f64, f64)> = common
+        .par_iter()
+        .map(|&i| {
+            let sc = &scenarios[i];
+            let mut s = scenario(4, true, &cases[sc.case], sc);
+            (s.controller.heading_weight, s.controller.lambda) = (w, lambda);
+            rmse_and_tail(&s, TAIL_S)
+        })
+        .collect();
+    PaperStartVariant {
+        heading_weight: w,
+        lambda,
+        total: common.len(),
+        converged: r.iter().filter(|x| x.0.is_finite() && x.1 < TAIL_LIMIT_DEG).count(),
+        median_deg: quantile(r.iter().map(|x| x.0), 0.5),
+        p90_deg: quantile(r.iter().map(|x| x.0), 0.9),
+    }
 }
 
 /// Scenarios per mismatch case.
@@ -296,7 +350,9 @@ pub fn compute(cases: &[Mismatch]) -> StartValueStudy {
     let summary = summarize(&scenarios, &runs);
     let jobs: Vec<(i32, f64)> = (1..=4).flat_map(|l| GEAR_STUDY_HEADINGS.map(|h| (l, h))).collect();
     let steering_gear = jobs.par_iter().map(|&(l, h)| gear_study_run(l, h)).collect();
-    StartValueStudy { cases: cases.len(), runs, summary, steering_gear }
+    let paper_start_variants =
+        PAPER_START_VARIANTS.iter().map(|&v| paper_start_variant(cases, &scenarios, &runs, v)).collect();
+    StartValueStudy { cases: cases.len(), runs, summary, steering_gear, paper_start_variants }
 }
 
 fn contender_name(law: i32, svm_enabled: bool) -> String {
@@ -373,6 +429,7 @@ pub fn report(o: &mut String, st: &StartValueStudy, seed: u64) {
         }
     }
     let _ = writeln!(o);
+    paper_start_report(o, st);
     let _ = writeln!(
         o,
         "### The steering-gear study at start values\n\nThe paper scenario (harmonic reference, c_r = −2, pulse, \
@@ -393,4 +450,60 @@ pub fn report(o: &mut String, st: &StartValueStudy, seed: u64) {
         let _ = writeln!(o);
     }
     let _ = writeln!(o);
+}
+
+/// The section on law 4's start transient from ψ(0) = 10°.
+fn paper_start_report(o: &mut String, st: &StartValueStudy) {
+    let Some(first) = st.paper_start_variants.first() else { return };
+    let rows: Vec<&Summary> = st.summary.iter().filter(|s| s.group == Group::PaperStart).collect();
+    let Some(best) =
+        rows.iter().filter(|s| s.law <= 3).min_by(|a, b| a.median_common_deg.total_cmp(&b.median_common_deg))
+    else {
+        return;
+    };
+    // e(t) = e0·exp(−λt) from |e0| = 10° over 0–150 s: RMSE = 10°·√((1 − exp(−2λ·150))/(2λ·150)).
+    let (e0, t_f) = (10.0_f64, 150.0_f64);
+    let ideal = |lambda: f64| e0 * ((1.0 - (-2.0 * lambda * t_f).exp()) / (2.0 * lambda * t_f)).sqrt();
+    // The λ whose exponential decay gives an RMSE of m (the exp(−2λ·150) term is negligible here).
+    let equivalent = |m: f64| (e0 / m).powi(2) / (2.0 * t_f);
+    let _ = writeln!(
+        o,
+        "### Law 4 from ψ(0) = 10°: the start transient\n\nFrom ψ(0) = 10° the RMSE is that of the initial \
+         transient. A heading error that decays as exp(−λt) from 10° has, over 150 s, an RMSE of {:.3}° at the \
+         shared λ = 0.1 (PD's median is {:.3}°); law {}'s median of {:.3}° on the {} common scenarios is the decay \
+         of λ ≈ {:.3} 1/s (its u1, eq. 51, adds heading terms to the paper's), law 4's {:.3}° that of λ ≈ {:.3} \
+         1/s: law 4's heading stage ē' = ζ̄ − s(ē), s(e) ≈ λe at 10° (tanh within 1 %), decays at the shared λ, \
+         and its heading weight w = 0.35 pulls less on the rudder than the paper's w = 1. Law 4 with w and λ \
+         changed (its SVM on, everything else at start values), on the same scenarios:\n",
+        ideal(0.1),
+        rows.iter().find(|s| s.law == 2).map_or(f64::NAN, |s| s.median_common_deg),
+        best.law,
+        best.median_common_deg,
+        first.total,
+        equivalent(best.median_common_deg),
+        first.median_deg,
+        equivalent(first.median_deg),
+    );
+    let _ = writeln!(o, "| w | λ | converged | median [deg] | p90 [deg] |");
+    let _ = writeln!(o, "|---|---|---|---|---|");
+    for v in &st.paper_start_variants {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} of {} | {:.4} | {:.4} |",
+            v.heading_weight, v.lambda, v.converged, v.total, v.median_deg, v.p90_deg
+        );
+    }
+    let reach =
+        st.paper_start_variants.iter().filter(|v| v.converged == v.total && v.median_deg <= best.median_common_deg);
+    let reach = match reach.count() {
+        0 => "None".to_string(),
+        n => n.to_string(),
+    };
+    let _ = writeln!(
+        o,
+        "\n{} of these variants converges everywhere with a median at or below law {}'s {:.4}°; a larger w or λ \
+         speeds the transient but costs elsewhere (w = 1 fails raw 90° steps on the unstable ship, docs/law4.md; \
+         λ > 0.1 loses convergence on some of these scenarios). Law 4 keeps w = 0.35 and the shared λ.\n",
+        reach, best.law, best.median_common_deg
+    );
 }

@@ -136,7 +136,11 @@ impl WaveFilterParams {
     /// l_r = 0.1 for the paper ship; ω_o = 0.1, l_r = 0 for the Mariner.
     pub fn gains(&self, t: f64) -> Gains {
         if self.derive_gains {
-            Gains { bandwidth: math::sqrt(self.peak_frequency / t), notch_damping: self.notch_damping, rate_gain: 1.0 / t }
+            Gains {
+                bandwidth: math::sqrt(self.peak_frequency / t),
+                notch_damping: self.notch_damping,
+                rate_gain: 1.0 / t,
+            }
         } else {
             Gains { bandwidth: self.bandwidth, notch_damping: self.notch_damping, rate_gain: self.rate_gain }
         }
