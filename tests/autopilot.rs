@@ -292,3 +292,30 @@ fn law4_in_waves_loses_its_heading_to_its_own_rate_budget_and_its_svm() {
     let row = stored.waves.iter().find(|r| r.ship == Ship::Nomoto && r.law == 4).expect("law 4 row");
     assert!(row.without.rudder_rate_rms_deg_s > 0.9 * 2.0, "{row:?}");
 }
+
+#[test]
+fn with_a_real_steering_gear_only_law4_without_its_svm_holds_the_heading_in_waves() {
+    // EXPERIMENTS.md: the NomotoShip of the wave study with the ±35°, 2.3 °/s
+    // gear. The filtered runs of laws 1–3 and of law 4 at its start values
+    // lose the heading (LF error above 5°); law 4 with svm_enabled = false holds it.
+    use autopilot::{GEAR_WAVE_CONTENDERS, gear_wave_row};
+    let stored = stored();
+    assert_eq!(stored.gear_waves.len(), GEAR_WAVE_CONTENDERS.len());
+    for (law, svm) in GEAR_WAVE_CONTENDERS {
+        let old = stored.gear_waves.iter().find(|g| g.law == law && g.svm_enabled == svm).expect("stored row");
+        if law == 4 {
+            let new = gear_wave_row(law, svm, 1);
+            close(new.with.lf_heading_rmse_deg, old.with.lf_heading_rmse_deg, &format!("law {law} svm {svm}"));
+            close(
+                new.without.rudder_rate_rms_deg_s,
+                old.without.rudder_rate_rms_deg_s,
+                &format!("law {law} svm {svm}"),
+            );
+        }
+        println!(
+            "geared law {law} svm {svm}: LF {:.3}° → {:.3}°",
+            old.without.lf_heading_rmse_deg, old.with.lf_heading_rmse_deg
+        );
+        assert_eq!(old.with.lf_heading_rmse_deg < 5.0, law == 4 && !svm, "law {law} svm {svm}: {old:?}");
+    }
+}

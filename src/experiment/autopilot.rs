@@ -260,10 +260,19 @@ pub fn wave_run(ship: Ship, law: i32, filter: bool, seed: i32) -> (WaveRun, Vec<
 
 /// [`wave_run`] of the scenario `s` (a [`wave_scenario`], its controller changed).
 fn wave_run_with(s: ClosedLoopScenario, ship: Ship, seed: i32) -> (WaveRun, Vec<AutopilotSample>) {
+    wave_run_geared(s, ship, seed, false)
+}
+
+/// [`wave_run_with`], the NomotoShip with the ±35°, 2.3 °/s gear if `gear`.
+fn wave_run_geared(s: ClosedLoopScenario, ship: Ship, seed: i32, gear: bool) -> (WaveRun, Vec<AutopilotSample>) {
     let sea = study_seaway(seed);
     let res = match ship {
         Ship::Nomoto => {
-            let p = models::NomotoParams { disturbance_amplitude: 0.0, ..s.ship.clone() };
+            let mut p = models::NomotoParams { disturbance_amplitude: 0.0, ..s.ship.clone() };
+            if gear {
+                (p.rudder_limit_enabled, p.rudder_rate_limit_enabled) = (true, true);
+                (p.rudder_limit, p.rudder_rate_limit) = (GEAR_LIMIT, GEAR_RATE);
+            }
             run(&mut InSeaway::new(NomotoShip::new(p, s.heading_start, 0.0, 0.0), sea, 0.0), &s)
         }
         Ship::Mariner => run(&mut InSeaway::new(MarinerShip::new(MarinerParams::default(), [0.0; 7]), sea, 0.0), &s),
@@ -347,6 +356,33 @@ pub fn law4_wave_row(ship: Ship, variant: Law4Variant, seed: i32) -> Law4WaveRow
         wave_run_with(s, ship, seed).0
     };
     Law4WaveRow { ship, variant, without: run(false), with: run(true) }
+}
+
+/// The wave study on the NomotoShip with the ±35°, 2.3 °/s gear law 4's
+/// start values are made for (the wave study's NomotoShip has none).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GearWaveRow {
+    /// Law.
+    pub law: i32,
+    /// svm_enabled.
+    pub svm_enabled: bool,
+    /// Without the wave filter.
+    pub without: WaveRun,
+    /// With it.
+    pub with: WaveRun,
+}
+
+/// Contenders of the geared wave runs: laws 1–4 at start values, law 4 without its SVM.
+pub const GEAR_WAVE_CONTENDERS: [(i32, bool); 5] = [(1, true), (2, true), (3, true), (4, true), (4, false)];
+
+/// One contender of the geared wave runs.
+pub fn gear_wave_row(law: i32, svm_enabled: bool, seed: i32) -> GearWaveRow {
+    let run = |filter: bool| {
+        let mut s = wave_scenario(Ship::Nomoto, law, filter);
+        s.controller.svm_enabled = svm_enabled;
+        wave_run_geared(s, Ship::Nomoto, seed, true).0
+    };
+    GearWaveRow { law, svm_enabled, without: run(false), with: run(true) }
 }
 
 // ---------------------------------------------------------------- turns --
@@ -490,6 +526,9 @@ pub struct AutopilotResults {
     /// Law 4 in waves with its SVM and its own rate budget taken out, both ships.
     #[serde(default)]
     pub law4_waves: Vec<Law4WaveRow>,
+    /// The wave study on the NomotoShip with the ±35°, 2.3 °/s gear.
+    #[serde(default)]
+    pub gear_waves: Vec<GearWaveRow>,
 }
 
 /// The runs the figures show.
@@ -529,10 +568,12 @@ pub fn compute(seed: u64) -> (AutopilotResults, AutopilotRuns) {
     let law4_jobs: Vec<(Ship, Law4Variant)> =
         [Ship::Nomoto, Ship::Mariner].iter().flat_map(|&s| Law4Variant::ALL.map(|v| (s, v))).collect();
     let law4_waves = law4_jobs.par_iter().map(|&(s, v)| law4_wave_row(s, v, sea_seed)).collect();
+    let gear_waves = GEAR_WAVE_CONTENDERS.par_iter().map(|&(l, svm)| gear_wave_row(l, svm, sea_seed)).collect();
     let results = AutopilotResults {
         waves: wave.iter().map(|(r, _)| r.clone()).collect(),
         turns: turns.iter().map(|(t, _)| t.clone()).collect(),
         law4_waves,
+        gear_waves,
     };
     let runs = AutopilotRuns {
         waves: wave.into_iter().map(|(r, x)| (r.ship, r.law, x)).collect(),
@@ -795,6 +836,42 @@ fn law4_wave_report(o: &mut String, r: &AutopilotResults) {
             w.without.mean_abs_rudder_deg,
             w.with.mean_abs_rudder_deg,
             if wave_row_meets(&row) { "yes" } else { "no" }
+        );
+    }
+    if !r.gear_waves.is_empty() {
+        let rates =
+            r.waves.iter().filter(|w| w.ship == Ship::Nomoto && w.law <= 3).map(|w| w.without.rudder_rate_rms_deg_s);
+        let (lo, hi) = rates.fold((f64::MAX, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        let _ = writeln!(
+            o,
+            "\nThe wave study's NomotoShip has no steering gear (the paper's), so laws 1–3 answer the waves with an \
+             RMS rudder rate of {lo:.1}–{hi:.1} °/s. With the ±35°, 2.3 °/s gear law 4 is made for, the same runs:\n"
+        );
+        let _ = writeln!(o, "| law | LF error [deg] no filter → filter | RMS dδ/dt [deg/s] | mean \\|δ\\| [deg] |");
+        let _ = writeln!(o, "|---|---|---|---|");
+        for g in &r.gear_waves {
+            let name = if g.svm_enabled { g.law.to_string() } else { format!("{}, svm_enabled = false", g.law) };
+            let _ = writeln!(
+                o,
+                "| {name} | {:.3} → {:.3} | {:.3} → {:.3} | {:.3} → {:.3} |",
+                g.without.lf_heading_rmse_deg,
+                g.with.lf_heading_rmse_deg,
+                g.without.rudder_rate_rms_deg_s,
+                g.with.rudder_rate_rms_deg_s,
+                g.without.mean_abs_rudder_deg,
+                g.with.mean_abs_rudder_deg
+            );
+        }
+        let held: Vec<String> = r
+            .gear_waves
+            .iter()
+            .filter(|g| g.with.lf_heading_rmse_deg < 5.0)
+            .map(|g| if g.svm_enabled { g.law.to_string() } else { format!("{} without its SVM", g.law) })
+            .collect();
+        let _ = writeln!(
+            o,
+            "\nWith this gear and the filter, the LF error stays below 5° only for: {}.",
+            if held.is_empty() { "none".to_string() } else { held.join(", ") }
         );
     }
     let get = |ship, v| r.law4_waves.iter().find(|w| w.ship == ship && w.variant == v);

@@ -151,7 +151,7 @@ impl WaveFilterParams {
     /// not faster than the ship).
     pub fn validate_with(&self, t: f64) -> Result<(), String> {
         self.validate()?;
-        if self.enabled && self.derive_gains && !(self.peak_frequency * t > 1.0) {
+        if self.enabled && self.derive_gains && self.peak_frequency * t <= 1.0 {
             return Err(format!(
                 "wave_filter_derive_gains: the derived bandwidth sqrt(wave_filter_peak_frequency / T) = {} is not below \
                  wave_filter_peak_frequency = {} (T = {t} s): the waves are not faster than the ship; set the gains \
