@@ -201,13 +201,10 @@ pub struct WaveRow {
     pub lf_error_change: f64,
 }
 
-/// The wave filter of each ship: the start values on the NomotoShip,
-/// [`WaveFilterParams::SLOW_SHIP`] on the Mariner.
-pub fn wave_filter_for(ship: Ship) -> WaveFilterParams {
-    match ship {
-        Ship::Nomoto => WaveFilterParams { enabled: true, ..WaveFilterParams::OFF },
-        Ship::Mariner => WaveFilterParams::SLOW_SHIP,
-    }
+/// The wave filter of the study on either ship: its start values (the gains
+/// derived from the controller's nominal T), switched on.
+pub fn wave_filter_for(_ship: Ship) -> WaveFilterParams {
+    WaveFilterParams { enabled: true, ..WaveFilterParams::OFF }
 }
 
 /// The scenario of the wave study: a 20° turn through HeadingReference mode 3
@@ -258,11 +255,24 @@ fn wave_run_of(samples: &Result<Vec<AutopilotSample>, String>, h: f64) -> WaveRu
 /// gear of its FMU's start values: none on the NomotoShip (the paper's),
 /// 40°, 5 °/s on the MarinerShip (the source's).
 pub fn wave_run(ship: Ship, law: i32, filter: bool, seed: i32) -> (WaveRun, Vec<AutopilotSample>) {
-    let s = wave_scenario(ship, law, filter);
+    wave_run_with(wave_scenario(ship, law, filter), ship, seed)
+}
+
+/// [`wave_run`] of the scenario `s` (a [`wave_scenario`], its controller changed).
+fn wave_run_with(s: ClosedLoopScenario, ship: Ship, seed: i32) -> (WaveRun, Vec<AutopilotSample>) {
+    wave_run_geared(s, ship, seed, false)
+}
+
+/// [`wave_run_with`], the NomotoShip with the ±35°, 2.3 °/s gear if `gear`.
+fn wave_run_geared(s: ClosedLoopScenario, ship: Ship, seed: i32, gear: bool) -> (WaveRun, Vec<AutopilotSample>) {
     let sea = study_seaway(seed);
     let res = match ship {
         Ship::Nomoto => {
-            let p = models::NomotoParams { disturbance_amplitude: 0.0, ..s.ship.clone() };
+            let mut p = models::NomotoParams { disturbance_amplitude: 0.0, ..s.ship.clone() };
+            if gear {
+                (p.rudder_limit_enabled, p.rudder_rate_limit_enabled) = (true, true);
+                (p.rudder_limit, p.rudder_rate_limit) = (GEAR_LIMIT, GEAR_RATE);
+            }
             run(&mut InSeaway::new(NomotoShip::new(p, s.heading_start, 0.0, 0.0), sea, 0.0), &s)
         }
         Ship::Mariner => run(&mut InSeaway::new(MarinerShip::new(MarinerParams::default(), [0.0; 7]), sea, 0.0), &s),
@@ -285,6 +295,94 @@ pub fn wave_row(ship: Ship, law: i32, seed: i32) -> (WaveRow, [Vec<AutopilotSamp
         with,
     };
     (row, [a, b])
+}
+
+/// Law 4 in the wave study with one thing changed, to show what breaks it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Law4Variant {
+    /// Its start values (the wave study's row).
+    StartValues,
+    /// `svm_enabled = false`.
+    SvmOff,
+    /// `filter_rudder_rate_limit` = 20 °/s: no rate budget of its own below the ship's.
+    NoRateBudget,
+    /// Both.
+    SvmOffNoRateBudget,
+}
+
+impl Law4Variant {
+    /// In table order.
+    pub const ALL: [Law4Variant; 4] =
+        [Law4Variant::StartValues, Law4Variant::SvmOff, Law4Variant::NoRateBudget, Law4Variant::SvmOffNoRateBudget];
+
+    fn label(self) -> &'static str {
+        match self {
+            Law4Variant::StartValues => "start values",
+            Law4Variant::SvmOff => "svm_enabled = false",
+            Law4Variant::NoRateBudget => "filter_rudder_rate_limit = 20 °/s",
+            Law4Variant::SvmOffNoRateBudget => "both",
+        }
+    }
+
+    fn apply(self, c: &mut ControllerParams) {
+        if matches!(self, Law4Variant::SvmOff | Law4Variant::SvmOffNoRateBudget) {
+            c.svm_enabled = false;
+        }
+        if matches!(self, Law4Variant::NoRateBudget | Law4Variant::SvmOffNoRateBudget) {
+            c.filter_rudder_rate_limit = 20.0 * DEG_TO_RAD;
+        }
+    }
+}
+
+/// One row of the law-4 wave ablation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Law4WaveRow {
+    /// Ship.
+    pub ship: Ship,
+    /// What is changed.
+    pub variant: Law4Variant,
+    /// Without the wave filter.
+    pub without: WaveRun,
+    /// With it.
+    pub with: WaveRun,
+}
+
+/// Law 4 in the wave study on `ship` with `variant`, without and with the filter.
+pub fn law4_wave_row(ship: Ship, variant: Law4Variant, seed: i32) -> Law4WaveRow {
+    let run = |filter: bool| {
+        let mut s = wave_scenario(ship, 4, filter);
+        variant.apply(&mut s.controller);
+        wave_run_with(s, ship, seed).0
+    };
+    Law4WaveRow { ship, variant, without: run(false), with: run(true) }
+}
+
+/// The wave study on the NomotoShip with the ±35°, 2.3 °/s gear law 4's
+/// start values are made for (the wave study's NomotoShip has none).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GearWaveRow {
+    /// Law.
+    pub law: i32,
+    /// svm_enabled.
+    pub svm_enabled: bool,
+    /// Without the wave filter.
+    pub without: WaveRun,
+    /// With it.
+    pub with: WaveRun,
+}
+
+/// Contenders of the geared wave runs: laws 1–4 at start values, law 4 without its SVM.
+pub const GEAR_WAVE_CONTENDERS: [(i32, bool); 5] = [(1, true), (2, true), (3, true), (4, true), (4, false)];
+
+/// One contender of the geared wave runs.
+pub fn gear_wave_row(law: i32, svm_enabled: bool, seed: i32) -> GearWaveRow {
+    let run = |filter: bool| {
+        let mut s = wave_scenario(Ship::Nomoto, law, filter);
+        s.controller.svm_enabled = svm_enabled;
+        wave_run_geared(s, Ship::Nomoto, seed, true).0
+    };
+    GearWaveRow { law, svm_enabled, without: run(false), with: run(true) }
 }
 
 // ---------------------------------------------------------------- turns --
@@ -425,6 +523,12 @@ pub struct AutopilotResults {
     pub waves: Vec<WaveRow>,
     /// Turn study.
     pub turns: Vec<Turn>,
+    /// Law 4 in waves with its SVM and its own rate budget taken out, both ships.
+    #[serde(default)]
+    pub law4_waves: Vec<Law4WaveRow>,
+    /// The wave study on the NomotoShip with the ±35°, 2.3 °/s gear.
+    #[serde(default)]
+    pub gear_waves: Vec<GearWaveRow>,
 }
 
 /// The runs the figures show.
@@ -461,9 +565,15 @@ pub fn compute(seed: u64) -> (AutopilotResults, AutopilotRuns) {
             })
         })
         .collect();
+    let law4_jobs: Vec<(Ship, Law4Variant)> =
+        [Ship::Nomoto, Ship::Mariner].iter().flat_map(|&s| Law4Variant::ALL.map(|v| (s, v))).collect();
+    let law4_waves = law4_jobs.par_iter().map(|&(s, v)| law4_wave_row(s, v, sea_seed)).collect();
+    let gear_waves = GEAR_WAVE_CONTENDERS.par_iter().map(|&(l, svm)| gear_wave_row(l, svm, sea_seed)).collect();
     let results = AutopilotResults {
         waves: wave.iter().map(|(r, _)| r.clone()).collect(),
         turns: turns.iter().map(|(t, _)| t.clone()).collect(),
+        law4_waves,
+        gear_waves,
     };
     let runs = AutopilotRuns {
         waves: wave.into_iter().map(|(r, x)| (r.ship, r.law, x)).collect(),
@@ -576,8 +686,8 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
          keeping; the ship FMUs' seaway switched on (ω₀ = {} rad/s, λ = {}, K_w·σ = {} rad·s^-1/2: ψ_w ≈ {:.2}° RMS) \
          and a {:.1}° RMS compass noise; each ship with its FMU's steering gear (NomotoShip: none, the paper's; \
          MarinerShip: 40°, 5 °/s); NomotoShip 400 s at 0.01 s, MarinerShip 800 s at 0.1 s. The same law and gains \
-         without and with `wave_filter_enabled` (NomotoShip: the filter's start values; MarinerShip: ζ_n = 1, \
-         ω_o = 0.1 rad/s, l_r = 0). *LF error* = RMS of ψ_d − ψ with the low-frequency heading ψ \
+         without and with `wave_filter_enabled`, every other filter parameter at its start value on both ships (the \
+         gains derived from the nominal T: ω_o = √(ω₀/T), l_r = 1/T). *LF error* = RMS of ψ_d − ψ with the low-frequency heading ψ \
          (`heading_low_frequency`). *Meets* = both cuts ≥ 50 % and the LF error up by at most 20 %.\n",
         sea.peak_frequency,
         sea.damping,
@@ -614,6 +724,7 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
         let laws = if laws.is_empty() { "none".to_string() } else { laws.join(", ") };
         let _ = writeln!(o, "\n{}: the wave filter meets the criterion with law(s) {laws}.", ship_label(ship));
     }
+    law4_wave_report(o, r);
     for ship in [Ship::Nomoto, Ship::Mariner] {
         let _ = writeln!(o, "\n![waves, {}]({figures}/waves-{}.svg)", ship_label(ship), stem(ship));
     }
@@ -680,4 +791,103 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
         );
     }
     let _ = writeln!(o, "\n![turns]({figures}/turns.svg)\n");
+}
+
+/// The law-4 wave ablation's table and what it shows.
+fn law4_wave_report(o: &mut String, r: &AutopilotResults) {
+    use std::fmt::Write as _;
+    if r.law4_waves.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        o,
+        "\n### Law 4 in waves: what breaks it\n\nLaw 4 keeps its rudder inside its own command filter's rate limit R = \
+         `filter_rudder_rate_limit` (2 °/s, for the ±35°, 2.3 °/s gear). In the seaway its demand at the wave \
+         frequency alone asks for more than R, so the filter is rate-saturated nearly all the time (RMS rudder rate \
+         ≈ R above) and the low-frequency part of the command is lost: the compensating signals χ take up the \
+         deficit, the compensated errors the law and its tuning see stay small, and the heading wanders. The same \
+         study with one thing changed (LF error, RMS rudder rate, mean |δ|; without → with the wave filter; \
+         [docs/law4.md](docs/law4.md), *Law 4 in a seaway*):\n"
+    );
+    let _ = writeln!(
+        o,
+        "| ship | law 4 with | LF error [deg] | RMS dδ/dt [deg/s] | mean \\|δ\\| [deg] | filter meets the criterion |"
+    );
+    let _ = writeln!(o, "|---|---|---|---|---|---|");
+    for w in &r.law4_waves {
+        let row = WaveRow {
+            ship: w.ship,
+            law: 4,
+            rudder_rate_cut: 1.0 - w.with.rudder_rate_rms_deg_s / w.without.rudder_rate_rms_deg_s,
+            mean_rudder_cut: 1.0 - w.with.mean_abs_rudder_deg / w.without.mean_abs_rudder_deg,
+            lf_error_change: w.with.lf_heading_rmse_deg / w.without.lf_heading_rmse_deg - 1.0,
+            without: w.without.clone(),
+            with: w.with.clone(),
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.3} → {:.3} | {:.3} → {:.3} | {:.3} → {:.3} | {} |",
+            ship_label(w.ship),
+            w.variant.label(),
+            w.without.lf_heading_rmse_deg,
+            w.with.lf_heading_rmse_deg,
+            w.without.rudder_rate_rms_deg_s,
+            w.with.rudder_rate_rms_deg_s,
+            w.without.mean_abs_rudder_deg,
+            w.with.mean_abs_rudder_deg,
+            if wave_row_meets(&row) { "yes" } else { "no" }
+        );
+    }
+    if !r.gear_waves.is_empty() {
+        let rates =
+            r.waves.iter().filter(|w| w.ship == Ship::Nomoto && w.law <= 3).map(|w| w.without.rudder_rate_rms_deg_s);
+        let (lo, hi) = rates.fold((f64::MAX, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        let _ = writeln!(
+            o,
+            "\nThe wave study's NomotoShip has no steering gear (the paper's), so laws 1–3 answer the waves with an \
+             RMS rudder rate of {lo:.1}–{hi:.1} °/s. With the ±35°, 2.3 °/s gear law 4 is made for, the same runs:\n"
+        );
+        let _ = writeln!(o, "| law | LF error [deg] no filter → filter | RMS dδ/dt [deg/s] | mean \\|δ\\| [deg] |");
+        let _ = writeln!(o, "|---|---|---|---|");
+        for g in &r.gear_waves {
+            let name = if g.svm_enabled { g.law.to_string() } else { format!("{}, svm_enabled = false", g.law) };
+            let _ = writeln!(
+                o,
+                "| {name} | {:.3} → {:.3} | {:.3} → {:.3} | {:.3} → {:.3} |",
+                g.without.lf_heading_rmse_deg,
+                g.with.lf_heading_rmse_deg,
+                g.without.rudder_rate_rms_deg_s,
+                g.with.rudder_rate_rms_deg_s,
+                g.without.mean_abs_rudder_deg,
+                g.with.mean_abs_rudder_deg
+            );
+        }
+        let held: Vec<String> = r
+            .gear_waves
+            .iter()
+            .filter(|g| g.with.lf_heading_rmse_deg < 5.0)
+            .map(|g| if g.svm_enabled { g.law.to_string() } else { format!("{} without its SVM", g.law) })
+            .collect();
+        let _ = writeln!(
+            o,
+            "\nWith this gear and the filter, the LF error stays below 5° only for: {}.",
+            if held.is_empty() { "none".to_string() } else { held.join(", ") }
+        );
+    }
+    let get = |ship, v| r.law4_waves.iter().find(|w| w.ship == ship && w.variant == v);
+    for ship in [Ship::Nomoto, Ship::Mariner] {
+        if let (Some(a), Some(b), Some(c)) =
+            (get(ship, Law4Variant::StartValues), get(ship, Law4Variant::SvmOff), get(ship, Law4Variant::NoRateBudget))
+        {
+            let _ = writeln!(
+                o,
+                "\n{}: without the filter, law 4's LF error is {:.2}° at its start values, {:.2}° with its SVM off, \
+                 {:.2}° without its own rate budget.",
+                ship_label(ship),
+                a.without.lf_heading_rmse_deg,
+                b.without.lf_heading_rmse_deg,
+                c.without.lf_heading_rmse_deg
+            );
+        }
+    }
 }
