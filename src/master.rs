@@ -243,6 +243,12 @@ struct Level {
     writes: Vec<WriteBatch>,
 }
 
+/// One transfer of the propagation, in the order it runs (the levels flattened).
+enum Transfer {
+    Read(ReadBatch),
+    Write(WriteBatch),
+}
+
 /// Where the signals the metrics need sit in a recorded row, found once by
 /// column name (the `[signals]` roles of the scenario).
 #[derive(Clone, Copy, Debug)]
@@ -289,7 +295,8 @@ impl SignalColumns {
 pub struct System {
     scenario: Scenario,
     members: Vec<Member>,
-    levels: Vec<Level>,
+    /// The propagation: each level's reads, then its writes, level by level.
+    plan: Vec<Transfer>,
     /// Reads of the recorded columns that no connection reads already.
     record: Vec<ReadBatch>,
     /// For each recorded column, its slot in `values` (a connection's slot when
@@ -361,7 +368,7 @@ impl System {
         let mut sys = System {
             scenario: scenario.clone(),
             members,
-            levels: Vec::new(),
+            plan: Vec::new(),
             record: Vec::new(),
             row_slots: Vec::new(),
             sources: Vec::new(),
@@ -528,12 +535,13 @@ impl System {
         }
         self.values = vec![0.0; n];
         let depth = level.iter().copied().max().map_or(0, |m| m + 1);
+        let mut levels = Vec::new();
         for l in 0..depth {
             let reads: Vec<(usize, u32, usize)> =
                 (0..n).filter(|i| level[*i] == l).map(|i| (ends[i].0.member, ends[i].0.vr, i)).collect();
             let writes: Vec<(usize, u32, usize)> =
                 (0..n).filter(|i| level[*i] == l).map(|i| (ends[i].1.member, ends[i].1.vr, i)).collect();
-            self.levels.push(Level {
+            levels.push(Level {
                 reads: batches(&reads)
                     .into_iter()
                     .map(|(member, vrs, slots)| ReadBatch::new(member, vrs, slots))
@@ -548,7 +556,7 @@ impl System {
         // of `values` (every connection is read by exactly one batch).
         let mut perm = vec![0; n];
         let mut next = 0;
-        for r in self.levels.iter().flat_map(|l| &l.reads) {
+        for r in levels.iter().flat_map(|l: &Level| &l.reads) {
             for &slot in &r.slots {
                 perm[slot] = next;
                 next += 1;
@@ -559,14 +567,14 @@ impl System {
             sources[new] = self.sources[old];
         }
         self.sources = sources;
-        for level in &mut self.levels {
-            for r in &mut level.reads {
+        for level in levels {
+            for r in level.reads {
                 let slots = r.slots.iter().map(|&s| perm[s]).collect();
-                *r = ReadBatch::new(r.member, std::mem::take(&mut r.vrs), slots);
+                self.plan.push(Transfer::Read(ReadBatch::new(r.member, r.vrs, slots)));
             }
-            for w in &mut level.writes {
+            for w in level.writes {
                 let slots = w.slots.iter().map(|&s| perm[s]).collect();
-                *w = WriteBatch::new(w.member, std::mem::take(&mut w.vrs), slots);
+                self.plan.push(Transfer::Write(WriteBatch::new(w.member, w.vrs, slots)));
             }
         }
         Ok(())
@@ -575,50 +583,46 @@ impl System {
     #[inline(always)]
     fn read<C: Calls>(members: &mut [Member], values: &mut [f64], reads: &mut [ReadBatch]) -> Result<()> {
         for r in reads {
-            let u = &mut members[r.member];
-            if let Some(start) = r.start {
-                let run = &mut values[start..start + r.vrs.len()];
-                if let Err(e) = C::get_real(&mut u.instance, &r.vrs, run) {
-                    return Err(failed(&u.name, None, e));
-                }
-                continue;
-            }
-            if let Err(e) = C::get_real(&mut u.instance, &r.vrs, &mut r.buf) {
-                return Err(failed(&u.name, None, e));
-            }
-            for (slot, v) in r.slots.iter().zip(&r.buf) {
-                values[*slot] = *v;
-            }
+            Self::read_one::<C>(members, values, r)?;
         }
         Ok(())
     }
 
     #[inline(always)]
-    fn write<C: Calls>(members: &mut [Member], values: &[f64], writes: &mut [WriteBatch]) -> Result<()> {
-        for w in writes {
-            let u = &mut members[w.member];
-            if let Some(start) = w.start {
-                if let Err(e) = C::set_real(&mut u.instance, &w.vrs, &values[start..start + w.vrs.len()]) {
-                    return Err(failed(&u.name, None, e));
-                }
-                continue;
-            }
-            for (b, slot) in w.buf.iter_mut().zip(&w.slots) {
-                *b = values[*slot];
-            }
-            if let Err(e) = C::set_real(&mut u.instance, &w.vrs, &w.buf) {
-                return Err(failed(&u.name, None, e));
-            }
+    fn read_one<C: Calls>(members: &mut [Member], values: &mut [f64], r: &mut ReadBatch) -> Result<()> {
+        let u = &mut members[r.member];
+        if let Some(start) = r.start {
+            let run = &mut values[start..start + r.vrs.len()];
+            return C::get_real(&mut u.instance, &r.vrs, run).map_err(|e| failed(&u.name, None, e));
+        }
+        C::get_real(&mut u.instance, &r.vrs, &mut r.buf).map_err(|e| failed(&u.name, None, e))?;
+        for (slot, v) in r.slots.iter().zip(&r.buf) {
+            values[*slot] = *v;
         }
         Ok(())
+    }
+
+    #[inline(always)]
+    fn write_one<C: Calls>(members: &mut [Member], values: &[f64], w: &mut WriteBatch) -> Result<()> {
+        let u = &mut members[w.member];
+        if let Some(start) = w.start {
+            let run = &values[start..start + w.vrs.len()];
+            return C::set_real(&mut u.instance, &w.vrs, run).map_err(|e| failed(&u.name, None, e));
+        }
+        for (b, slot) in w.buf.iter_mut().zip(&w.slots) {
+            *b = values[*slot];
+        }
+        C::set_real(&mut u.instance, &w.vrs, &w.buf).map_err(|e| failed(&u.name, None, e))
     }
 
     /// Passes outputs to inputs at the current communication point.
     #[inline(always)]
     fn propagate<C: Calls>(&mut self) -> Result<()> {
-        for level in &mut self.levels {
-            Self::read::<C>(&mut self.members, &mut self.values, &mut level.reads)?;
-            Self::write::<C>(&mut self.members, &self.values, &mut level.writes)?;
+        for t in &mut self.plan {
+            match t {
+                Transfer::Read(r) => Self::read_one::<C>(&mut self.members, &mut self.values, r)?,
+                Transfer::Write(w) => Self::write_one::<C>(&mut self.members, &self.values, w)?,
+            }
         }
         Ok(())
     }

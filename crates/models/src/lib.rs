@@ -72,6 +72,7 @@ pub fn step_count(start: f64, stop: f64, step: f64) -> Result<u64, String> {
 /// A relative tolerance keeps `0.01 / 0.01` (or `0.03 / 0.01`, which is
 /// `3.0000000000000004` in floating point) from asking for one sub-step too
 /// many. Callers have checked that both arguments are finite and positive.
+#[inline]
 pub(crate) fn substep_count(h: f64, max_step: f64) -> u64 {
     let ratio = h / max_step;
     let n = (ratio * (1.0 - 1e-9)).ceil();
@@ -81,6 +82,7 @@ pub(crate) fn substep_count(h: f64, max_step: f64) -> u64 {
 /// Refuses a communication step `h` that is not finite and positive or that
 /// would need more than `max_substeps` internal steps of `internal_step`, so a
 /// caller is never frozen by an absurd step.
+#[inline]
 pub(crate) fn check_substeps(h: f64, internal_step: f64, max_substeps: u64) -> Result<(), String> {
     if !h.is_finite() || h <= 0.0 {
         return Err(format!("step size h = {h} must be finite and > 0"));
