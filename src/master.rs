@@ -276,18 +276,17 @@ impl SignalColumns {
         })
     }
 
-    /// The metrics' view of a recorded row at `time`.
-    fn sample(&self, time: f64, row: &[f64]) -> Sample {
-        Sample {
-            time,
-            heading: row[self.heading],
-            yaw_rate: row[self.yaw_rate],
-            rudder_angle: row[self.rudder_angle],
-            rudder_command: row[self.rudder_command],
-            heading_desired: row[self.heading_desired],
-            yaw_rate_desired: row[self.yaw_rate_desired],
-            ..Sample::default()
-        }
+    /// Writes the metrics' view of a recorded row at `time` into `s` (the
+    /// other fields stay as they are: zero).
+    #[inline]
+    fn fill(&self, s: &mut Sample, time: f64, row: &[f64]) {
+        s.time = time;
+        s.heading = row[self.heading];
+        s.yaw_rate = row[self.yaw_rate];
+        s.rudder_angle = row[self.rudder_angle];
+        s.rudder_command = row[self.rudder_command];
+        s.heading_desired = row[self.heading_desired];
+        s.yaw_rate_desired = row[self.yaw_rate_desired];
     }
 }
 
@@ -688,6 +687,7 @@ impl System {
 
         let mut metrics = MetricsAccumulator::new(sim.step);
         let mut row = vec![0.0; self.columns.len()];
+        let mut sample = Sample::default();
         for k in 0..=n {
             let t = sim.start + k as f64 * sim.step;
             // Jacobi records what was passed on (outputs before this point's
@@ -702,7 +702,8 @@ impl System {
             for (r, slot) in row.iter_mut().zip(&self.row_slots) {
                 *r = self.values[*slot];
             }
-            metrics.push(&self.signals.sample(t, &row));
+            self.signals.fill(&mut sample, t, &row);
+            metrics.push(&sample);
             on_sample(t, &row);
             if k == n {
                 break;

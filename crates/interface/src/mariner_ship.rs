@@ -230,9 +230,8 @@ impl Model for MarinerShipFmu {
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         // The seaway is taken only once the ship accepted the step: a
         // refused step changes nothing.
-        let waves = self.waves.advanced(t + h)?;
-        self.ship.step(h, self.rudder_command)?;
-        self.waves.commit(waves);
+        let (ship, u) = (&mut self.ship, self.rudder_command);
+        self.waves.advance_with(t + h, || ship.step(h, u))?;
         Ok(())
     }
 

@@ -190,9 +190,8 @@ impl Model for NomotoShipFmu {
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         // The seaway is taken only once the ship accepted the step: a
         // refused step changes nothing.
-        let waves = self.waves.advanced(t + h)?;
-        self.ship.step(t, h, self.rudder_command, self.yaw_disturbance)?;
-        self.waves.commit(waves);
+        let (ship, u, w) = (&mut self.ship, self.rudder_command, self.yaw_disturbance);
+        self.waves.advance_with(t + h, || ship.step(t, h, u, w))?;
         self.time = t + h;
         Ok(())
     }

@@ -307,6 +307,23 @@ impl Waves {
         Ok(WaveAdvance { index: k, state: x, time: t, output: Some(self.output_at(t, now)) })
     }
 
+    /// Runs `step` (the rest of a step to time `t`: the ship) and takes the
+    /// seaway to `t` only if both succeed: a refused step changes nothing.
+    #[inline]
+    pub fn advance_with(&mut self, t: f64, step: impl FnOnce() -> Result<(), String>) -> Result<(), String> {
+        if !self.params.active() {
+            // No seaway and no noise: only the clock moves (checked first).
+            self.advanced(t)?;
+            step()?;
+            self.time = t;
+            return Ok(());
+        }
+        let next = self.advanced_active(t)?;
+        step()?;
+        self.commit(next);
+        Ok(())
+    }
+
     /// Takes the seaway to the time of `next` (from [`advanced`](Self::advanced) on this state).
     pub fn commit(&mut self, next: WaveAdvance) {
         (self.index, self.state, self.time) = (next.index, next.state, next.time);
@@ -368,10 +385,8 @@ impl<P: Plant> Plant for InSeaway<P> {
         self.ship.rudder_angle()
     }
     fn advance(&mut self, t: f64, h: f64, rudder_command: f64) -> Result<(), String> {
-        let waves = self.waves.advanced(t + h)?;
-        self.ship.advance(t, h, rudder_command)?;
-        self.waves.commit(waves);
-        Ok(())
+        let ship = &mut self.ship;
+        self.waves.advance_with(t + h, || ship.advance(t, h, rudder_command))
     }
 }
 

@@ -14,6 +14,10 @@ pub(crate) struct Slot {
     pub(crate) var: Option<&'static Variable>,
     /// The phases (bits) in which the variable may be set.
     pub(crate) settable_in: u8,
+    /// The phases of `settable_in` when the model has no check of its own:
+    /// the phases in which a value in range is stored at once (one test on the
+    /// fast path).
+    pub(crate) fast_in: u8,
     /// The independent variable: its value is the instance time.
     pub(crate) independent: bool,
     /// The model has a check of its own for this variable ([`Variables::has_check`]).
@@ -28,8 +32,16 @@ pub(crate) struct Slot {
 }
 
 impl Slot {
-    const NONE: Slot =
-        Slot { var: None, settable_in: 0, independent: false, model_check: true, parameter: false, lo: 0.0, hi: -1.0 };
+    const NONE: Slot = Slot {
+        var: None,
+        settable_in: 0,
+        fast_in: 0,
+        independent: false,
+        model_check: true,
+        parameter: false,
+        lo: 0.0,
+        hi: -1.0,
+    };
 
     fn of<M: Model>(var: &'static Variable) -> Slot {
         let phases = [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete];
@@ -41,11 +53,14 @@ impl Slot {
             Kind::Integer { min, max, .. } => (min.unwrap_or(i32::MIN) as f64, max.unwrap_or(i32::MAX) as f64),
             Kind::Boolean { .. } => (0.0, 1.0),
         };
+        let settable_in = phases.iter().filter(|p| settable(var, **p).is_ok()).fold(0, |m, p| m | p.bit());
+        let model_check = M::has_check(var.base_type(), var.value_reference);
         Slot {
             var: Some(var),
-            settable_in: phases.iter().filter(|p| settable(var, **p).is_ok()).fold(0, |m, p| m | p.bit()),
+            settable_in,
+            fast_in: if model_check { 0 } else { settable_in },
             independent: var.causality == Causality::Independent,
-            model_check: M::has_check(var.base_type(), var.value_reference),
+            model_check,
             parameter: var.causality == Causality::Parameter,
             lo,
             hi,

@@ -352,7 +352,7 @@ unsafe fn set_fast<M: Model, S: Scalar>(
     let mut parameters = false;
     for (r, v) in vrs.iter().zip(vals) {
         match table.get(*r as usize) {
-            Some(s) if s.settable_in & phase != 0 && !s.model_check && S::in_range(s, v.to_value()) => {
+            Some(s) if s.fast_in & phase != 0 && S::in_range(s, v.to_value()) => {
                 parameters |= s.parameter;
             }
             _ => return false,
