@@ -76,7 +76,8 @@ impl<M: Model> Instance<M> {
     /// disabled category costs a load and a branch on the hot path.
     #[inline(always)]
     pub(crate) fn log(&self, status: fmi2Status, category: Category, message: impl FnOnce() -> String) {
-        if (self.logger.is_some() || self.logger3.is_some()) && self.enabled[category as usize] {
+        // The category first: off in the common case, one byte decides.
+        if self.enabled[category as usize] && (self.logger.is_some() || self.logger3.is_some()) {
             self.emit(status, category, message());
         }
     }
@@ -106,7 +107,7 @@ impl<M: Model> Instance<M> {
     /// Whether calls are being logged (category logEvents/calls on, a logger set).
     #[inline(always)]
     pub(crate) fn tracing(&self) -> bool {
-        (self.logger.is_some() || self.logger3.is_some()) && self.enabled[Category::Calls as usize]
+        self.enabled[Category::Calls as usize] && (self.logger.is_some() || self.logger3.is_some())
     }
 
     pub(crate) fn trace(&self, message: impl FnOnce() -> String) {

@@ -370,19 +370,13 @@ pub struct CourseController {
     pub wave_filter: wave_filter::State,
 }
 
-/// The tuned weights of one channel: the paper's two or the dictionary's 25.
-enum Weights {
-    Paper([f64; 2]),
-    Dictionary([f64; DICTIONARY_SIZE]),
-}
-
-impl Weights {
-    fn values(&self) -> &[f64] {
-        match self {
-            Weights::Paper(w) => w,
-            Weights::Dictionary(w) => w,
-        }
-    }
+/// What a step after a sample takes besides the weights: the history, the
+/// command filter and χ, the wave filter.
+struct Step {
+    history: [[f64; 2]; 2],
+    filter: [f64; 4],
+    chi: [f64; 2],
+    wave: wave_filter::State,
 }
 
 /// One evaluation of the law at a sample: the outputs δ_c(t_k) … and what
@@ -707,16 +701,6 @@ impl CourseController {
             return Err(non_finite_input(inp));
         }
         let p = &self.params;
-        // The tuning works on a copy of the weights in use (2, or 25 with the
-        // dictionary), so that a refused step leaves the controller as it was.
-        let (h1, h2) = if p.uses_dictionary() {
-            let phi = self.dictionary_kernels(ev.kernel_at[0], ev.kernel_at[1]);
-            let (h1, h2) = self.tuned(ev, ts, &self.h1, &self.h2, &phi);
-            (Weights::Dictionary(h1), Weights::Dictionary(h2))
-        } else {
-            let (h1, h2) = self.tuned(ev, ts, &[self.h1[0], self.h1[1]], &[self.h2[0], self.h2[1]], &ev.phi2);
-            (Weights::Paper(h1), Weights::Paper(h2))
-        };
         let history = if self.started { [ev.x, self.history[0]] } else { [ev.x, ev.x] };
         let (filter, chi) = if p.law == Law::SvmL2Filtered {
             command_filter::advance(p, ev.out.delta_d, ev.r_c0, ev.out.e, (ev.filter, ev.chi), ts)
@@ -728,19 +712,36 @@ impl CourseController {
         } else {
             self.wave_filter
         };
+        let next = Step { history, filter, chi, wave };
+        // The tuning works on a copy of the weights in use (2, or 25 with the
+        // dictionary), so that a refused step leaves the controller as it was.
+        if p.uses_dictionary() {
+            let phi = self.dictionary_kernels(ev.kernel_at[0], ev.kernel_at[1]);
+            let (h1, h2) = self.tuned(ev, ts, &self.h1, &self.h2, &phi);
+            self.commit(&h1, &h2, next, ev.x)
+        } else {
+            let (h1, h2) = self.tuned(ev, ts, &[self.h1[0], self.h1[1]], &[self.h2[0], self.h2[1]], &ev.phi2);
+            self.commit(&h1, &h2, next, ev.x)
+        }
+    }
+
+    /// Takes the state of a step computed by `advance` if every value of it
+    /// is finite (monomorphised for the 2 paper weights and the 25 of the
+    /// dictionary, so neither is copied through a common type).
+    fn commit<const N: usize>(&mut self, h1: &[f64; N], h2: &[f64; N], next: Step, x: [f64; 2]) -> Result<(), String> {
+        let Step { history, filter, chi, wave } = next;
         let all_finite =
-            [h1.values(), h2.values(), history.as_flattened(), &filter, &chi, &wave].iter().all(|xs| finite_all(xs));
+            [&h1[..], &h2[..], history.as_flattened(), &filter, &chi, &wave].iter().all(|xs| finite_all(xs));
         if !all_finite {
             return Err(format!(
                 "controller state became non-finite (alpha' = {:?}, beta' = {:?}, x = {:?})",
-                h1.values(),
-                h2.values(),
-                ev.x
+                &h1[..],
+                &h2[..],
+                x
             ));
         }
-        let n = h1.values().len();
-        self.h1[..n].copy_from_slice(h1.values());
-        self.h2[..n].copy_from_slice(h2.values());
+        self.h1[..N].copy_from_slice(h1);
+        self.h2[..N].copy_from_slice(h2);
         self.history = history;
         self.filter = filter;
         self.chi = chi;
