@@ -144,6 +144,8 @@ fn fmi3_archives_carry_the_same_binaries() {
         assert_eq!(xml, fmi2::describe::model_description_fmi3(info).unwrap(), "{id}: FMI 3.0 archive is stale");
         let html = String::from_utf8(read_entry3(id, "documentation/index.html").unwrap()).unwrap();
         assert!(html.contains(&info.instantiation_token()) && html.contains("FMI 3.0"), "{id}: documentation");
+        // The variable table speaks FMI 3.0's type names.
+        assert!(html.contains("<td>Float64</td>") && !html.contains("<td>Real</td>"), "{id}: FMI 3.0 type names");
         let so3 = read_entry3(id, &format!("binaries/x86_64-linux/{id}.so")).expect("the linux binary");
         assert_eq!(so3, read_entry(id, &format!("binaries/linux64/{id}.so")), "{id}: linux binaries differ");
         let dll2 = {

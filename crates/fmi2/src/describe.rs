@@ -436,16 +436,17 @@ fn fmt_start(v: &Variable) -> String {
 
 /// `documentation/index.html`: the model's own text followed by the variable table.
 pub fn documentation(info: &ModelInfo) -> String {
-    page(info, "FMI 2.0 Co-Simulation, GUID", &guid(info))
+    page(info, "FMI 2.0 Co-Simulation, GUID", &guid(info), ["Real", "Integer", "Boolean"])
 }
 
-/// The documentation page of the FMI 3.0 archive (FMI 3.0 type names aside,
-/// the same table: Real is Float64, Integer is Int32).
+/// The documentation page of the FMI 3.0 archive: the same table in FMI 3.0
+/// type names (Real is Float64, Integer is Int32).
 pub fn documentation_fmi3(info: &ModelInfo) -> String {
-    page(info, "FMI 3.0 Co-Simulation, instantiationToken", &instantiation_token(info))
+    page(info, "FMI 3.0 Co-Simulation, instantiationToken", &instantiation_token(info), ["Float64", "Int32", "Boolean"])
 }
 
-fn page(info: &ModelInfo, identity: &str, id: &str) -> String {
+/// The page, with `types` the version's names of Real, Integer and Boolean.
+fn page(info: &ModelInfo, identity: &str, id: &str, types: [&str; 3]) -> String {
     let mut rows = String::new();
     for v in info.variables {
         let unit = match v.kind {
@@ -453,9 +454,9 @@ fn page(info: &ModelInfo, identity: &str, id: &str) -> String {
             _ => "",
         };
         let ty = match v.kind {
-            Kind::Real { .. } => "Real",
-            Kind::Integer { .. } => "Integer",
-            Kind::Boolean { .. } => "Boolean",
+            Kind::Real { .. } => types[0],
+            Kind::Integer { .. } => types[1],
+            Kind::Boolean { .. } => types[2],
         };
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
