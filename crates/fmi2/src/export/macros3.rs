@@ -106,12 +106,36 @@ macro_rules! export_fmu3 {
                 unsafe { y::exit_initialization_mode::<M>(c) }
             }
             const _: $crate::abi3::ExitInitializationMode = fmi3ExitInitializationMode;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterEventMode(c: fmi3Instance) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3EnterEventMode", y::Unsupported::EventMode) }
+            // Refused with the reason of their kind (`fmi3::unsupported`).
+            $crate::__fmi3_unsupported! {
+                fmi3EnterEventMode: EnterEventMode() => EventMode;
+                fmi3GetDirectionalDerivative: GetDirectionalDerivative(_a1: *const fmi3ValueReference, _a2: usize, _a3: *const fmi3ValueReference, _a4: usize, _a5: *const fmi3Float64, _a6: usize, _a7: *mut fmi3Float64, _a8: usize) => DirectionalDerivatives;
+                fmi3GetAdjointDerivative: GetAdjointDerivative(_a1: *const fmi3ValueReference, _a2: usize, _a3: *const fmi3ValueReference, _a4: usize, _a5: *const fmi3Float64, _a6: usize, _a7: *mut fmi3Float64, _a8: usize) => AdjointDerivatives;
+                fmi3EnterConfigurationMode: EnterConfigurationMode() => ConfigurationMode;
+                fmi3ExitConfigurationMode: ExitConfigurationMode() => ConfigurationMode;
+                fmi3GetIntervalDecimal: GetIntervalDecimal(_a1: *const fmi3ValueReference, _a2: usize, _a3: *mut fmi3Float64, _a4: *mut fmi3IntervalQualifierC) => Clocks;
+                fmi3GetIntervalFraction: GetIntervalFraction(_a1: *const fmi3ValueReference, _a2: usize, _a3: *mut fmi3UInt64, _a4: *mut fmi3UInt64, _a5: *mut fmi3IntervalQualifierC) => Clocks;
+                fmi3GetShiftDecimal: GetShiftDecimal(_a1: *const fmi3ValueReference, _a2: usize, _a3: *mut fmi3Float64) => Clocks;
+                fmi3GetShiftFraction: GetShiftFraction(_a1: *const fmi3ValueReference, _a2: usize, _a3: *mut fmi3UInt64, _a4: *mut fmi3UInt64) => Clocks;
+                fmi3SetIntervalDecimal: SetIntervalDecimal(_a1: *const fmi3ValueReference, _a2: usize, _a3: *const fmi3Float64) => Clocks;
+                fmi3SetIntervalFraction: SetIntervalFraction(_a1: *const fmi3ValueReference, _a2: usize, _a3: *const fmi3UInt64, _a4: *const fmi3UInt64) => Clocks;
+                fmi3SetShiftDecimal: SetShiftDecimal(_a1: *const fmi3ValueReference, _a2: usize, _a3: *const fmi3Float64) => Clocks;
+                fmi3SetShiftFraction: SetShiftFraction(_a1: *const fmi3ValueReference, _a2: usize, _a3: *const fmi3UInt64, _a4: *const fmi3UInt64) => Clocks;
+                fmi3EvaluateDiscreteStates: EvaluateDiscreteStates() => EvaluateDiscreteStates;
+                fmi3UpdateDiscreteStates: UpdateDiscreteStates(_a1: *mut fmi3Boolean, _a2: *mut fmi3Boolean, _a3: *mut fmi3Boolean, _a4: *mut fmi3Boolean, _a5: *mut fmi3Boolean, _a6: *mut fmi3Float64) => EventMode;
+                fmi3EnterContinuousTimeMode: EnterContinuousTimeMode() => ModelExchange;
+                fmi3CompletedIntegratorStep: CompletedIntegratorStep(_a1: fmi3Boolean, _a2: *mut fmi3Boolean, _a3: *mut fmi3Boolean) => ModelExchange;
+                fmi3SetTime: SetTime(_a1: fmi3Float64) => ModelExchange;
+                fmi3SetContinuousStates: SetContinuousStates(_a1: *const fmi3Float64, _a2: usize) => ModelExchange;
+                fmi3GetContinuousStateDerivatives: GetContinuousStateDerivatives(_a1: *mut fmi3Float64, _a2: usize) => ModelExchange;
+                fmi3GetEventIndicators: GetEventIndicators(_a1: *mut fmi3Float64, _a2: usize) => ModelExchange;
+                fmi3GetContinuousStates: GetContinuousStates(_a1: *mut fmi3Float64, _a2: usize) => ModelExchange;
+                fmi3GetNominalsOfContinuousStates: GetNominalsOfContinuousStates(_a1: *mut fmi3Float64, _a2: usize) => ModelExchange;
+                fmi3GetNumberOfEventIndicators: GetNumberOfEventIndicators(_a1: *mut usize) => ModelExchange;
+                fmi3GetNumberOfContinuousStates: GetNumberOfContinuousStates(_a1: *mut usize) => ModelExchange;
+                fmi3EnterStepMode: EnterStepMode() => EventMode;
+                fmi3ActivateModelPartition: ActivateModelPartition(_a1: fmi3ValueReference, _a2: fmi3Float64) => ScheduledExecution;
             }
-            const _: $crate::abi3::EnterEventMode = fmi3EnterEventMode;
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3Terminate(c: fmi3Instance) -> fmi3StatusC {
                 // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
@@ -546,257 +570,6 @@ macro_rules! export_fmu3 {
             }
             const _: $crate::abi3::DeserializeFMUState = fmi3DeserializeFMUState;
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *const fmi3ValueReference,
-                _a4: usize,
-                _a5: *const fmi3Float64,
-                _a6: usize,
-                _a7: *mut fmi3Float64,
-                _a8: usize,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe {
-                    y::unsupported::<M>(c, "fmi3GetDirectionalDerivative", y::Unsupported::DirectionalDerivatives)
-                }
-            }
-            const _: $crate::abi3::GetDirectionalDerivative = fmi3GetDirectionalDerivative;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *const fmi3ValueReference,
-                _a4: usize,
-                _a5: *const fmi3Float64,
-                _a6: usize,
-                _a7: *mut fmi3Float64,
-                _a8: usize,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetAdjointDerivative", y::Unsupported::AdjointDerivatives) }
-            }
-            const _: $crate::abi3::GetAdjointDerivative = fmi3GetAdjointDerivative;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterConfigurationMode(c: fmi3Instance) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3EnterConfigurationMode", y::Unsupported::ConfigurationMode) }
-            }
-            const _: $crate::abi3::EnterConfigurationMode = fmi3EnterConfigurationMode;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3ExitConfigurationMode(c: fmi3Instance) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3ExitConfigurationMode", y::Unsupported::ConfigurationMode) }
-            }
-            const _: $crate::abi3::ExitConfigurationMode = fmi3ExitConfigurationMode;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *mut fmi3Float64,
-                _a4: *mut fmi3IntervalQualifierC,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetIntervalDecimal", y::Unsupported::Clocks) }
-            }
-            const _: $crate::abi3::GetIntervalDecimal = fmi3GetIntervalDecimal;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetIntervalFraction(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *mut fmi3UInt64,
-                _a4: *mut fmi3UInt64,
-                _a5: *mut fmi3IntervalQualifierC,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetIntervalFraction", y::Unsupported::Clocks) }
-            }
-            const _: $crate::abi3::GetIntervalFraction = fmi3GetIntervalFraction;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetShiftDecimal(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *mut fmi3Float64,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetShiftDecimal", y::Unsupported::Clocks) }
-            }
-            const _: $crate::abi3::GetShiftDecimal = fmi3GetShiftDecimal;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetShiftFraction(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *mut fmi3UInt64,
-                _a4: *mut fmi3UInt64,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetShiftFraction", y::Unsupported::Clocks) }
-            }
-            const _: $crate::abi3::GetShiftFraction = fmi3GetShiftFraction;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetIntervalDecimal(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *const fmi3Float64,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3SetIntervalDecimal", y::Unsupported::Clocks) }
-            }
-            const _: $crate::abi3::SetIntervalDecimal = fmi3SetIntervalDecimal;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetIntervalFraction(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *const fmi3UInt64,
-                _a4: *const fmi3UInt64,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3SetIntervalFraction", y::Unsupported::Clocks) }
-            }
-            const _: $crate::abi3::SetIntervalFraction = fmi3SetIntervalFraction;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetShiftDecimal(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *const fmi3Float64,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3SetShiftDecimal", y::Unsupported::Clocks) }
-            }
-            const _: $crate::abi3::SetShiftDecimal = fmi3SetShiftDecimal;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetShiftFraction(
-                c: fmi3Instance,
-                _a1: *const fmi3ValueReference,
-                _a2: usize,
-                _a3: *const fmi3UInt64,
-                _a4: *const fmi3UInt64,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3SetShiftFraction", y::Unsupported::Clocks) }
-            }
-            const _: $crate::abi3::SetShiftFraction = fmi3SetShiftFraction;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(c: fmi3Instance) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3EvaluateDiscreteStates", y::Unsupported::EvaluateDiscreteStates) }
-            }
-            const _: $crate::abi3::EvaluateDiscreteStates = fmi3EvaluateDiscreteStates;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-                c: fmi3Instance,
-                _a1: *mut fmi3Boolean,
-                _a2: *mut fmi3Boolean,
-                _a3: *mut fmi3Boolean,
-                _a4: *mut fmi3Boolean,
-                _a5: *mut fmi3Boolean,
-                _a6: *mut fmi3Float64,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3UpdateDiscreteStates", y::Unsupported::EventMode) }
-            }
-            const _: $crate::abi3::UpdateDiscreteStates = fmi3UpdateDiscreteStates;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: fmi3Instance) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3EnterContinuousTimeMode", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::EnterContinuousTimeMode = fmi3EnterContinuousTimeMode;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-                c: fmi3Instance,
-                _a1: fmi3Boolean,
-                _a2: *mut fmi3Boolean,
-                _a3: *mut fmi3Boolean,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3CompletedIntegratorStep", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::CompletedIntegratorStep = fmi3CompletedIntegratorStep;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetTime(c: fmi3Instance, _a1: fmi3Float64) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3SetTime", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::SetTime = fmi3SetTime;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetContinuousStates(
-                c: fmi3Instance,
-                _a1: *const fmi3Float64,
-                _a2: usize,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3SetContinuousStates", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::SetContinuousStates = fmi3SetContinuousStates;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-                c: fmi3Instance,
-                _a1: *mut fmi3Float64,
-                _a2: usize,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetContinuousStateDerivatives", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::GetContinuousStateDerivatives = fmi3GetContinuousStateDerivatives;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetEventIndicators(
-                c: fmi3Instance,
-                _a1: *mut fmi3Float64,
-                _a2: usize,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetEventIndicators", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::GetEventIndicators = fmi3GetEventIndicators;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetContinuousStates(
-                c: fmi3Instance,
-                _a1: *mut fmi3Float64,
-                _a2: usize,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetContinuousStates", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::GetContinuousStates = fmi3GetContinuousStates;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-                c: fmi3Instance,
-                _a1: *mut fmi3Float64,
-                _a2: usize,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetNominalsOfContinuousStates", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::GetNominalsOfContinuousStates = fmi3GetNominalsOfContinuousStates;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(c: fmi3Instance, _a1: *mut usize) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetNumberOfEventIndicators", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::GetNumberOfEventIndicators = fmi3GetNumberOfEventIndicators;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(c: fmi3Instance, _a1: *mut usize) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3GetNumberOfContinuousStates", y::Unsupported::ModelExchange) }
-            }
-            const _: $crate::abi3::GetNumberOfContinuousStates = fmi3GetNumberOfContinuousStates;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterStepMode(c: fmi3Instance) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3EnterStepMode", y::Unsupported::EventMode) }
-            }
-            const _: $crate::abi3::EnterStepMode = fmi3EnterStepMode;
-            #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetOutputDerivatives(
                 c: fmi3Instance,
                 _a1: *const fmi3ValueReference,
@@ -824,16 +597,24 @@ macro_rules! export_fmu3 {
                 unsafe { y::do_step::<M>(c, a1, a2, a3, a4, a5, a6, a7) }
             }
             const _: $crate::abi3::DoStep = fmi3DoStep;
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3ActivateModelPartition(
-                c: fmi3Instance,
-                _a1: fmi3ValueReference,
-                _a2: fmi3Float64,
-            ) -> fmi3StatusC {
-                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
-                unsafe { y::unsupported::<M>(c, "fmi3ActivateModelPartition", y::Unsupported::ScheduledExecution) }
-            }
-            const _: $crate::abi3::ActivateModelPartition = fmi3ActivateModelPartition;
         }
+    };
+}
+
+/// The FMI 3.0 functions these FMUs refuse, each exported with the standard's
+/// signature (checked against `abi3`) and answered by `fmi3::unsupported`
+/// with the reason of its kind. Used by [`export_fmu3!`] only.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_unsupported {
+    ($($name:ident: $abi:ident($($arg:ident: $ty:ty),*) => $kind:ident;)*) => {
+        $(
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn $name(c: fmi3Instance, $($arg: $ty),*) -> fmi3StatusC {
+                // SAFETY: the importer upholds the FMI calling contract; the layer checks pointers.
+                unsafe { y::unsupported::<M>(c, stringify!($name), y::Unsupported::$kind) }
+            }
+            const _: $crate::abi3::$abi = $name;
+        )*
     };
 }
