@@ -15,10 +15,9 @@ use std::ffi::CString;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::args::{c_str, slice, slice_mut};
-use super::index::VarIndex;
-use super::instance::{DOUBLE_FREE3, Instance, call, free_tagged, tag3_of};
+use super::instance::{DOUBLE_FREE3, Instance, Version, call, free_tagged, tag3_of};
 use super::lifecycle::set_experiment;
-use super::logging::{Category, initial_categories};
+use super::logging::Category;
 use super::phase::{ANY_BUT_FATAL, INSTANTIATED, Phase, READABLE, STEP, WRITABLE};
 use super::registry;
 use super::values::{CBool3, get_values, set_values};
@@ -95,24 +94,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     let made = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: a non-NULL name is NUL-terminated by the caller's contract.
         let name_ok = unsafe { c_str(instance_name, "instanceName") };
-        let inst = Instance::<M> {
-            tag: tag3_of::<M>(),
-            model: M::instantiate(),
-            phase: Phase::Instantiated,
-            time: 0.0,
-            start_time: 0.0,
-            stop_time: None,
-            name: CString::new(name_ok.as_deref().unwrap_or("?")).unwrap_or_default(),
-            guid: M::INFO.instantiation_token(),
-            logger: None,
-            logger3: log,
-            env,
-            fmi3: true,
-            enabled: initial_categories(logging_on != FMI3_FALSE),
-            states: Vec::new(),
-            index: VarIndex::new::<M>(),
-            step_checked: None,
-        };
+        let inst = Instance::<M>::fresh(Version::Fmi3(log), name_ok.as_deref().ok(), env, logging_on != FMI3_FALSE);
         let refuse = |inst: &Instance<M>, msg: String| {
             inst.log(fmi2Status::fmi2Error, Category::Error, || format!("fmi3InstantiateCoSimulation: {msg}"));
             std::ptr::null_mut()

@@ -175,6 +175,43 @@ fn panicked<M: Model>(
     fmi2Status::fmi2Fatal
 }
 
+/// Which interface makes an instance, with its logger.
+pub(crate) enum Version {
+    Fmi2(Option<fmi2CallbackLogger>),
+    Fmi3(fmi3LogMessageCallback),
+}
+
+impl<M: Model> Instance<M> {
+    /// A new instance in the Instantiated state, before its arguments are
+    /// checked (so refusals can be logged the usual way); `name` is None when
+    /// the instance name was refused.
+    pub(crate) fn fresh(version: Version, name: Option<&str>, env: fmi2ComponentEnvironment, logging_on: bool) -> Self {
+        let fmi3 = matches!(version, Version::Fmi3(_));
+        let (logger, logger3) = match version {
+            Version::Fmi2(l) => (l, None),
+            Version::Fmi3(l) => (None, l),
+        };
+        Instance {
+            tag: if fmi3 { tag3_of::<M>() } else { tag_of::<M>() },
+            model: M::instantiate(),
+            phase: Phase::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            name: CString::new(name.unwrap_or("?")).unwrap_or_default(),
+            guid: if fmi3 { M::INFO.instantiation_token() } else { M::INFO.guid() },
+            logger,
+            logger3,
+            env,
+            fmi3,
+            enabled: initial_categories(logging_on),
+            states: Vec::new(),
+            index: VarIndex::new::<M>(),
+            step_checked: None,
+        }
+    }
+}
+
 /// `fmi2GetTypesPlatform`.
 pub fn get_types_platform() -> fmi2String {
     TYPES_PLATFORM.as_ptr()
@@ -208,24 +245,12 @@ pub unsafe fn instantiate<M: Model>(
         // A provisional instance, so refusals below can be logged the usual way.
         // SAFETY: a non-NULL name is NUL-terminated by the caller's contract.
         let name_ok = unsafe { c_str(instance_name, "instanceName") };
-        let inst = Instance::<M> {
-            tag: tag_of::<M>(),
-            model: M::instantiate(),
-            phase: Phase::Instantiated,
-            time: 0.0,
-            start_time: 0.0,
-            stop_time: None,
-            name: CString::new(name_ok.as_deref().unwrap_or("?")).unwrap_or_default(),
-            guid: M::INFO.guid(),
-            logger: cb.logger,
-            logger3: None,
-            env: cb.componentEnvironment,
-            fmi3: false,
-            enabled: initial_categories(logging_on != FMI2_FALSE),
-            states: Vec::new(),
-            index: VarIndex::new::<M>(),
-            step_checked: None,
-        };
+        let inst = Instance::<M>::fresh(
+            Version::Fmi2(cb.logger),
+            name_ok.as_deref().ok(),
+            cb.componentEnvironment,
+            logging_on != FMI2_FALSE,
+        );
         let refuse = |inst: &Instance<M>, msg: String| {
             inst.log(fmi2Status::fmi2Error, Category::Error, || format!("fmi2Instantiate: {msg}"));
             std::ptr::null_mut()
