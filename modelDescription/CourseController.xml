@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{b0a3a7ba-32bb-5e04-b131-cdfe5c2e3ec9}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{98ad6cd9-f9b0-5eb9-9adc-e50330ad56c8}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -317,6 +317,22 @@
     <!-- index 71 -->
     <ScalarVariable name="wave_filter_derive_gains" valueReference="100" description="Wave filter: true = bandwidth sqrt(wave_filter_peak_frequency / T) and rate gain 1/T from the nominal T (wave_filter_bandwidth and wave_filter_rate_gain unused), false = those two as set" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="law4_lambda" valueReference="101" description="Law 4: rate λ_h of its heading stage beyond law4_knee (C1); below it, lambda" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="law4_knee" valueReference="102" description="Law 4: heading error up to which its heading stage keeps the rate lambda (C1)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" start="0.004363323129985824"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="law4_deceleration_share" valueReference="103" description="Law 4: share of the yaw-rate filter&apos;s acceleration limit a_max its heading stage may ask for to stop a turn (C1), &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real min="0" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="law4_sigma" valueReference="104" description="Law 4: kernel width σ of its dictionary, in the normalised units of [r/r_s, ṙ_c/a_s], &gt; 0" causality="parameter" variability="tunable" initial="exact">
+      <Real min="0" start="0.6"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -166,11 +166,13 @@ fn law4_at_its_start_values_converges_everywhere_and_beats_the_paper_laws() {
         );
         assert_eq!(on.converged, on.total, "law 4 must converge on every scenario ({group:?})");
         assert!(on.common > on.total / 2, "the comparison needs the paper laws to converge ({group:?})");
-        // Accuracy where the RMSE measures tracking under mismatch; from
-        // ψ(0) = 10° it is mostly the initial transient (reported, not claimed).
+        // Accuracy against the best paper law in every group, from ψ(0) = 10° (the
+        // start transient) with a margin of 1 %; the SVM's cut where the RMSE
+        // measures tracking under mismatch (from ψ(0) = 10° the transient dominates).
+        let margin = if group.measures_tracking() { 1.0 } else { 0.99 };
+        assert!(on.median_common_deg <= margin * best_median, "{group:?} median");
+        assert!(on.p90_common_deg <= margin * best_p90, "{group:?} p90");
         if group.measures_tracking() {
-            assert!(on.median_common_deg <= best_median, "{group:?} median");
-            assert!(on.p90_common_deg <= best_p90, "{group:?} p90");
             assert!(cut >= 0.30, "the SVM must earn its place ({group:?}): off is only {:.0} % worse", 100.0 * cut);
         }
     }
@@ -188,25 +190,42 @@ fn law4_at_its_start_values_converges_everywhere_and_beats_the_paper_laws() {
 
 #[test]
 fn law4_from_a_10_degree_start_is_the_transient_of_its_heading_stage() {
-    // EXPERIMENTS.md "Law 4 from ψ(0) = 10°": the variants recomputed, the
-    // start values' row is the summary's, and a stronger heading term (w)
-    // speeds the start transient.
+    // EXPERIMENTS.md "Law 4 from ψ(0) = 10°": the start values' row is the
+    // summary's; the former heading stage (λ_h = λ, the paper's σ) and the fast
+    // stage with the paper's σ are recomputed; the fast stage is what beats
+    // law 3, and it needs law 4's wider kernels to converge everywhere.
     use helmsman::experiment::start_values::{self, Group, PAPER_START_VARIANTS};
     let results = stored();
     let st = &results.start_values;
     let scenarios = start_values::scenarios(st.cases);
     assert_eq!(st.paper_start_variants.len(), PAPER_START_VARIANTS.len());
-    for (v, old) in PAPER_START_VARIANTS.iter().zip(&st.paper_start_variants).filter(|(v, _)| v.0 == 1.0) {
-        let new = start_values::paper_start_variant(&results.mismatches[..st.cases], &scenarios, &st.runs, *v);
-        close(new.median_deg, old.median_deg, "w = 1 median");
-        close(new.p90_deg, old.p90_deg, "w = 1 p90");
-        assert_eq!(new.converged, old.converged);
-    }
-    let law4 = st.summary.iter().find(|s| s.group == Group::PaperStart && s.law == 4 && s.svm_enabled).unwrap();
+    let p = models::ControllerParams::PAPER;
     let first = &st.paper_start_variants[0];
-    assert_eq!((first.heading_weight, first.lambda), (0.35, 0.1), "the start values first");
-    assert_eq!((first.median_deg, first.total), (law4.median_common_deg, law4.common));
-    let by_w: Vec<f64> = st.paper_start_variants.iter().filter(|v| v.lambda == 0.1).map(|v| v.median_deg).collect();
-    println!("law 4 from ψ(0) = 10°, median over w = 0.35, 0.6, 1: {by_w:?}");
-    assert!(by_w.windows(2).all(|w| w[1] < w[0]), "{by_w:?}");
+    assert_eq!((first.law4_lambda, first.law4_sigma), (p.law4_lambda, p.law4_sigma), "the start values first");
+    close(first.law4_knee_deg, p.law4_knee.to_degrees(), "the start values' knee");
+    let law4 = st.summary.iter().find(|s| s.group == Group::PaperStart && s.law == 4 && s.svm_enabled).unwrap();
+    assert_eq!(
+        (first.median_deg, first.p90_deg, first.converged),
+        (law4.median_common_deg, law4.p90_common_deg, law4.converged)
+    );
+    let law3 = st.summary.iter().find(|s| s.group == Group::PaperStart && s.law == 3).unwrap();
+    for (v, old) in PAPER_START_VARIANTS.iter().zip(&st.paper_start_variants).skip(1).filter(|(v, _)| v.2 == p.sigma) {
+        let new = start_values::paper_start_variant(&results.mismatches[..st.cases], &scenarios, &st.runs, *v);
+        close(new.median_deg, old.median_deg, &format!("{v:?} median"));
+        close(new.p90_deg, old.p90_deg, &format!("{v:?} p90"));
+        assert_eq!(new.converged, old.converged);
+        println!(
+            "λ_h {}, knee {}°, σ {}: converged {}/{}, median {:.4}° (law 3 {:.4}°), p90 {:.4}°",
+            v.0, v.1, v.2, new.converged, new.total, new.median_deg, law3.median_common_deg, new.p90_deg
+        );
+        if v.0 == p.lambda {
+            assert!(new.median_deg > law3.median_common_deg, "the paper's λ alone should not beat law 3");
+        } else {
+            assert!(new.converged < new.total, "the fast stage with the paper's σ should lose some scenarios");
+        }
+    }
+    println!(
+        "start values: converged {}/{}, median {:.4}° vs law 3 {:.4}°, p90 {:.4}° vs {:.4}°",
+        first.converged, first.total, first.median_deg, law3.median_common_deg, first.p90_deg, law3.p90_common_deg
+    );
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CourseController" instantiationToken="{35882541-2ae9-5861-a5e6-3b1fa6694000}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="CourseController" instantiationToken="{1f49d2df-e143-5d98-a0a9-fd8140f76a1e}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -105,6 +105,10 @@
     <Float64 name="wave_heading_estimate" valueReference="98" description="Wave filter: estimated wave-frequency yaw ψ̂_w (0 when off)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="yaw_bias_estimate" valueReference="99" description="Wave filter: estimated bias b̂ of T·r&apos; + b = K·δ (the yaw damping, model error and slow disturbances; 0 when off)" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
     <Boolean name="wave_filter_derive_gains" valueReference="100" description="Wave filter: true = bandwidth sqrt(wave_filter_peak_frequency / T) and rate gain 1/T from the nominal T (wave_filter_bandwidth and wave_filter_rate_gain unused), false = those two as set" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="law4_lambda" valueReference="101" description="Law 4: rate λ_h of its heading stage beyond law4_knee (C1); below it, lambda" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0" start="0.3"/>
+    <Float64 name="law4_knee" valueReference="102" description="Law 4: heading error up to which its heading stage keeps the rate lambda (C1)" causality="parameter" variability="tunable" initial="exact" unit="rad" displayUnit="deg" min="0" start="0.004363323129985824"/>
+    <Float64 name="law4_deceleration_share" valueReference="103" description="Law 4: share of the yaw-rate filter&apos;s acceleration limit a_max its heading stage may ask for to stop a turn (C1), &gt; 0" causality="parameter" variability="tunable" initial="exact" min="0" start="0.5"/>
+    <Float64 name="law4_sigma" valueReference="104" description="Law 4: kernel width σ of its dictionary, in the normalised units of [r/r_s, ṙ_c/a_s], &gt; 0" causality="parameter" variability="tunable" initial="exact" min="0" start="0.6"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies="1 2 3 4 5 6"/>

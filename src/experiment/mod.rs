@@ -434,7 +434,7 @@ fn paper_design(x: &[f64]) -> ClosedLoopScenario {
 /// Law 4 with the dictionary on the hard mismatch case at σ, ε1, ε2.
 pub fn law4_design(x: &[f64]) -> ClosedLoopScenario {
     let mut s = mc_scenario(4, Svm::Dictionary, &HARD_CASE);
-    (s.controller.sigma, s.controller.law4_eps1, s.controller.eps2) = (x[0], x[1], x[2]);
+    (s.controller.law4_sigma, s.controller.law4_eps1, s.controller.eps2) = (x[0], x[1], x[2]);
     s
 }
 
@@ -523,7 +523,7 @@ pub fn compute(opts: &ExperimentOptions, mut progress: impl FnMut(&str)) -> Resu
         pso_rerun(
             "law 4, dictionary, hard mismatch case",
             law4_design,
-            [d.sigma, 3.0, d.eps2],
+            [d.law4_sigma, d.law4_eps1, d.eps2],
             &wide_bounds,
             opts.seed,
         )?,

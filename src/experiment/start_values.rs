@@ -164,59 +164,80 @@ pub struct StartValueStudy {
     pub summary: Vec<Summary>,
     /// The steering-gear study at start values.
     pub steering_gear: Vec<GearStudyRow>,
-    /// Law 4 from ψ(0) = 10° with a faster heading stage, on the common cases.
+    /// Law 4 from ψ(0) = 10° with its heading stage or learning rate changed.
     #[serde(default)]
     pub paper_start_variants: Vec<PaperStartVariant>,
 }
 
-/// Law 4 on the ψ(0) = 10° scenarios where laws 1–3 converge, with its
-/// heading weight w and the heading-stage rate λ changed.
+/// Law 4 on the ψ(0) = 10° scenarios with the rate λ_h of its heading stage
+/// beyond the knee, the knee and its kernel width σ changed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PaperStartVariant {
-    /// w (`heading_weight`).
-    pub heading_weight: f64,
-    /// λ (`lambda`).
-    pub lambda: f64,
-    /// Scenarios (the common ones of the group).
+    /// λ_h (`law4_lambda`, 1/s).
+    pub law4_lambda: f64,
+    /// The knee (`law4_knee`, deg).
+    pub law4_knee_deg: f64,
+    /// σ (`law4_sigma`).
+    pub law4_sigma: f64,
+    /// Scenarios of the group.
     pub total: usize,
     /// Of which law 4 converged on.
     pub converged: usize,
-    /// Median heading RMSE (deg).
+    /// Scenarios where laws 1–3 converge.
+    pub common: usize,
+    /// Median heading RMSE on those (deg).
     pub median_deg: f64,
-    /// p90 (deg).
+    /// p90 on those (deg).
     pub p90_deg: f64,
 }
 
-/// (w, λ) of the ψ(0) = 10° variants: the start values first.
-pub const PAPER_START_VARIANTS: [(f64, f64); 5] = [(0.35, 0.1), (0.6, 0.1), (1.0, 0.1), (0.35, 0.125), (0.35, 0.15)];
+/// (λ_h, knee in deg, σ) of the ψ(0) = 10° variants: the start values first;
+/// then the heading stage at the paper's λ throughout with the paper's and
+/// law 4's σ, the fast stage with the paper's σ, and the neighbours of the
+/// start values in σ, λ_h and the knee.
+pub const PAPER_START_VARIANTS: [(f64, f64, f64); 10] = [
+    (0.3, 0.25, 0.6),
+    (0.1, 0.25, 0.4356),
+    (0.1, 0.25, 0.6),
+    (0.3, 0.25, 0.4356),
+    (0.3, 0.25, 0.55),
+    (0.3, 0.25, 0.65),
+    (0.25, 0.25, 0.6),
+    (0.35, 0.25, 0.6),
+    (0.3, 0.5, 0.6),
+    (0.3, 0.0, 0.6),
+];
 
-/// Law 4 on the group's common scenarios with (w, λ) changed.
+/// Law 4 on the group's scenarios with (λ_h, knee, σ) changed.
 pub fn paper_start_variant(
     cases: &[Mismatch],
     scenarios: &[Scenario],
     runs: &[ContenderRuns],
-    (w, lambda): (f64, f64),
+    (lambda_h, knee_deg, sigma): (f64, f64, f64),
 ) -> PaperStartVariant {
     let paper: Vec<&ContenderRuns> = runs.iter().filter(|r| r.law <= 3).collect();
-    let common: Vec<usize> = (0..scenarios.len())
-        .filter(|&i| Group::PaperStart.holds(&scenarios[i].task) && paper.iter().all(|r| r.converged(i)))
-        .collect();
-    let r: Vec<(f64, f64)> = common
+    let members: Vec<usize> = (0..scenarios.len()).filter(|&i| Group::PaperStart.holds(&scenarios[i].task)).collect();
+    let r: Vec<(usize, f64, f64)> = members
         .par_iter()
         .map(|&i| {
             let sc = &scenarios[i];
             let mut s = scenario(4, true, &cases[sc.case], sc);
-            (s.controller.heading_weight, s.controller.lambda) = (w, lambda);
-            rmse_and_tail(&s, TAIL_S)
+            let c = &mut s.controller;
+            (c.law4_lambda, c.law4_knee, c.law4_sigma) = (lambda_h, knee_deg * DEG_TO_RAD, sigma);
+            let (rmse, tail) = rmse_and_tail(&s, TAIL_S);
+            (i, rmse, tail)
         })
         .collect();
+    let common: Vec<f64> = r.iter().filter(|x| paper.iter().all(|p| p.converged(x.0))).map(|x| x.1).collect();
     PaperStartVariant {
-        heading_weight: w,
-        lambda,
-        total: common.len(),
-        converged: r.iter().filter(|x| x.0.is_finite() && x.1 < TAIL_LIMIT_DEG).count(),
-        median_deg: quantile(r.iter().map(|x| x.0), 0.5),
-        p90_deg: quantile(r.iter().map(|x| x.0), 0.9),
+        law4_lambda: lambda_h,
+        law4_knee_deg: knee_deg,
+        law4_sigma: sigma,
+        total: members.len(),
+        converged: r.iter().filter(|x| x.1.is_finite() && x.2 < TAIL_LIMIT_DEG).count(),
+        common: common.len(),
+        median_deg: quantile(common.iter().copied(), 0.5),
+        p90_deg: quantile(common.iter().copied(), 0.9),
     }
 }
 
@@ -456,54 +477,79 @@ pub fn report(o: &mut String, st: &StartValueStudy, seed: u64) {
 fn paper_start_report(o: &mut String, st: &StartValueStudy) {
     let Some(first) = st.paper_start_variants.first() else { return };
     let rows: Vec<&Summary> = st.summary.iter().filter(|s| s.group == Group::PaperStart).collect();
-    let Some(best) =
-        rows.iter().filter(|s| s.law <= 3).min_by(|a, b| a.median_common_deg.total_cmp(&b.median_common_deg))
-    else {
+    let paper = rows.iter().filter(|s| s.law <= 3);
+    let Some(best) = paper.clone().min_by(|a, b| a.median_common_deg.total_cmp(&b.median_common_deg)) else {
         return;
     };
+    let best_p90 = paper.map(|s| s.p90_common_deg).fold(f64::INFINITY, f64::min);
     // e(t) = e0·exp(−λt) from |e0| = 10° over 0–150 s: RMSE = 10°·√((1 − exp(−2λ·150))/(2λ·150)).
     let (e0, t_f) = (10.0_f64, 150.0_f64);
     let ideal = |lambda: f64| e0 * ((1.0 - (-2.0 * lambda * t_f).exp()) / (2.0 * lambda * t_f)).sqrt();
     // The λ whose exponential decay gives an RMSE of m (the exp(−2λ·150) term is negligible here).
     let equivalent = |m: f64| (e0 / m).powi(2) / (2.0 * t_f);
+    let p = ControllerParams::PAPER;
     let _ = writeln!(
         o,
         "### Law 4 from ψ(0) = 10°: the start transient\n\nFrom ψ(0) = 10° the RMSE is that of the initial \
          transient. A heading error that decays as exp(−λt) from 10° has, over 150 s, an RMSE of {:.3}° at the \
-         shared λ = 0.1 (PD's median is {:.3}°); law {}'s median of {:.3}° on the {} common scenarios is the decay \
+         shared λ = {} (PD's median is {:.3}°); law {}'s median of {:.3}° on the {} common scenarios is the decay \
          of λ ≈ {:.3} 1/s (its u1, eq. 51, adds heading terms to the paper's), law 4's {:.3}° that of λ ≈ {:.3} \
-         1/s: law 4's heading stage ē' = ζ̄ − s(ē), s(e) ≈ λe at 10° (tanh within 1 %), decays at the shared λ, \
-         and its heading weight w = 0.35 pulls less on the rudder than the paper's w = 1. Law 4 with w and λ \
-         changed (its SVM on, everything else at start values), on the same scenarios:\n",
-        ideal(0.1),
+         1/s. Law 4's heading stage ē' = ζ̄ − s(ē) (docs/law4.md, C1) keeps the paper's λ = {} for errors up to \
+         the knee `law4_knee` = {}°, takes a larger error out at λ_h = `law4_lambda` = {} 1/s, but never faster \
+         than a constant deceleration of `law4_deceleration_share` = {} of the yaw-rate filter's a_max can stop; \
+         its dictionary's kernels have the width `law4_sigma` = {} (the paper's σ = {}). With λ_h = λ the stage \
+         is the paper's throughout (with the deceleration bound). Law 4 with λ_h, the knee or σ changed \
+         (everything else at start values), on all {} scenarios of the group (median and p90 on the common \
+         ones):\n",
+        ideal(p.lambda),
+        p.lambda,
         rows.iter().find(|s| s.law == 2).map_or(f64::NAN, |s| s.median_common_deg),
         best.law,
         best.median_common_deg,
-        first.total,
+        first.common,
         equivalent(best.median_common_deg),
         first.median_deg,
         equivalent(first.median_deg),
+        p.lambda,
+        p.law4_knee / DEG_TO_RAD,
+        p.law4_lambda,
+        p.law4_deceleration_share,
+        p.law4_sigma,
+        p.sigma,
+        first.total,
     );
-    let _ = writeln!(o, "| w | λ | converged | median [deg] | p90 [deg] |");
-    let _ = writeln!(o, "|---|---|---|---|---|");
+    let _ = writeln!(o, "| λ_h [1/s] | knee [deg] | σ | converged | median [deg], common | p90, common |");
+    let _ = writeln!(o, "|---|---|---|---|---|---|");
     for v in &st.paper_start_variants {
         let _ = writeln!(
             o,
-            "| {} | {} | {} of {} | {:.4} | {:.4} |",
-            v.heading_weight, v.lambda, v.converged, v.total, v.median_deg, v.p90_deg
+            "| {} | {} | {} | {} of {} | {:.4} | {:.4} |",
+            v.law4_lambda, v.law4_knee_deg, v.law4_sigma, v.converged, v.total, v.median_deg, v.p90_deg
         );
     }
-    let reach =
-        st.paper_start_variants.iter().filter(|v| v.converged == v.total && v.median_deg <= best.median_common_deg);
-    let reach = match reach.count() {
-        0 => "None".to_string(),
-        n => n.to_string(),
+    let meets = |v: &&PaperStartVariant| {
+        v.converged == v.total && v.median_deg <= 0.99 * best.median_common_deg && v.p90_deg <= 0.99 * best_p90
     };
+    let ok: Vec<String> = st
+        .paper_start_variants
+        .iter()
+        .filter(meets)
+        .map(|v| format!("(λ_h {}, knee {}°, σ {})", v.law4_lambda, v.law4_knee_deg, v.law4_sigma))
+        .collect();
     let _ = writeln!(
         o,
-        "\n{} of these variants converges everywhere with a median at or below law {}'s {:.4}°; a larger w or λ \
-         speeds the transient but costs elsewhere (w = 1 fails raw 90° steps on the unstable ship, docs/law4.md; \
-         λ > 0.1 loses convergence on some of these scenarios). Law 4 keeps w = 0.35 and the shared λ.\n",
-        reach, best.law, best.median_common_deg
+        "\nAt its start values law 4 converges on {} of {} and its median and p90 on the common scenarios are \
+         {:+.1} % and {:+.1} % against the best paper law's ({:.4}°, {:.4}°). Converging everywhere with median and \
+         p90 at least 1 % below those: {}. The margin is narrow: the few scenarios the variants lose are ships with \
+         c_r near −3, and σ = 0.65, which converges here, loses a raw course change and turns on the \
+         MarinerShip; a smaller knee costs the steady rate of turn in the turns at a preset rate \
+         (docs/law4.md).\n",
+        first.converged,
+        first.total,
+        100.0 * (first.median_deg / best.median_common_deg - 1.0),
+        100.0 * (first.p90_deg / best_p90 - 1.0),
+        best.median_common_deg,
+        best_p90,
+        if ok.is_empty() { "none".to_string() } else { ok.join(", ") },
     );
 }

@@ -276,6 +276,18 @@ fmi2::fmu_variables! {
     WAVE_FILTER_DERIVE_GAINS = 100: boolean("wave_filter_derive_gains", "Wave filter: true = bandwidth sqrt(wave_filter_peak_frequency / T) and rate gain 1/T from the nominal T (wave_filter_bandwidth and wave_filter_rate_gain unused), false = those two as set")
         .parameter().bool_start(P.wave_filter.derive_gains)
         => field(m.controller.params.wave_filter.derive_gains);
+    LAW4_LAMBDA = 101: real via gain("law4_lambda", "Law 4: rate λ_h of its heading stage beyond law4_knee (C1); below it, lambda")
+        .start(P.law4_lambda).unit(units::PER_S).min(0.0)
+        => field(m.controller.params.law4_lambda);
+    LAW4_KNEE = 102: real via gain("law4_knee", "Law 4: heading error up to which its heading stage keeps the rate lambda (C1)")
+        .start(P.law4_knee).unit(units::RAD).min(0.0)
+        => field(m.controller.params.law4_knee);
+    LAW4_DECELERATION_SHARE = 103: real via gain("law4_deceleration_share", "Law 4: share of the yaw-rate filter's acceleration limit a_max its heading stage may ask for to stop a turn (C1), > 0")
+        .start(P.law4_deceleration_share).positive()
+        => field(m.controller.params.law4_deceleration_share);
+    LAW4_SIGMA = 104: real via gain("law4_sigma", "Law 4: kernel width σ of its dictionary, in the normalised units of [r/r_s, ṙ_c/a_s], > 0")
+        .start(P.law4_sigma).positive()
+        => field(m.controller.params.law4_sigma);
 }
 
 /// CourseController as an FMU: the controller, its held inputs, and the

@@ -7,39 +7,110 @@
 use super::{ControllerInputs, ControllerParams};
 use crate::{clamp, math};
 
-/// Law 4's bounded heading feedback s(x) = r_max·tanh(λx/r_max) (C1) and
-/// its potential V_e(x) = (1/λ)∫₀ˣ s (C10); λ = 0 is the limit s = 0,
-/// s/λ = x, V_e = ½x².
+/// Law 4's heading feedback s(x) (C1) and its potential V_e(x) = (1/ν)∫₀ˣ s
+/// (C10), odd in x. Its pieces for x ≥ 0, each ending where the next begins:
+/// λx up to the knee x_k (small errors keep the paper's λ), then a slope λ_h
+/// (a larger error is taken out faster; λ_h = λ with the wave filter on), then
+/// from where s·s' would exceed a = share·a_max the curve
+/// s² = s_1² + 2a(x − x_1) of a constant deceleration a, so that an error is
+/// taken out no faster than the yaw-rate filter can stop the turn, and last
+/// r_max. s is continuous and non-decreasing, with
+/// x·s(x) > 0 for x ≠ 0 and s' ≤ ν = max(λ, λ_h); V_e and the cross term
+/// s/ν of (C5) are normalised by ν. ν = 0 is the limit s = 0, s/ν = x,
+/// V_e = ½x².
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Bounded {
-    lambda: f64,
+    nu: f64,
     r_max: f64,
+    /// Deceleration a (rad/s²) the heading stage may ask for.
+    a: f64,
+    /// The pieces: start x, s there, slope (NaN: the deceleration curve, 0: r_max).
+    pieces: [(f64, f64, f64); 4],
 }
 
 impl Bounded {
-    /// s with the controller's λ and the yaw-rate limit `r_max`.
-    pub(super) fn with_limit(p: &ControllerParams, r_max: f64) -> Self {
-        Self { lambda: p.lambda, r_max }
+    /// s with law 4's λ, λ_h, knee and the yaw-rate command limits `lim` (R1–R3).
+    pub(super) fn with_limits(p: &ControllerParams, lim: &crate::FilterLimits) -> Self {
+        let lambda = p.lambda;
+        // With the wave filter the law acts on an estimate of bandwidth ω_o (0.11–0.28 rad/s on the
+        // ships here): a heading stage as fast as λ_h would outrun it, so it keeps λ throughout.
+        let lambda_h = if p.wave_filter.enabled { lambda } else { p.law4_lambda };
+        let (r_max, a) = (lim.max_yaw_rate, p.law4_deceleration_share * lim.max_yaw_accel);
+        let mut pieces = [(f64::INFINITY, r_max, 0.0); 4];
+        let (mut x, mut sx) = (0.0, 0.0);
+        let mut n = 0;
+        // The linear pieces, each cut where s reaches r_max or s·s' reaches a.
+        for (slope, end) in [(lambda, p.law4_knee), (lambda_h, f64::INFINITY)] {
+            if slope <= 0.0 || sx >= r_max || slope * sx >= a {
+                continue;
+            }
+            let stop = ((r_max.min(a / slope) - sx) / slope + x).min(end.max(x));
+            if stop > x {
+                pieces[n] = (x, sx, slope);
+                n += 1;
+                sx += slope * (stop - x);
+                x = stop;
+            }
+        }
+        if sx < r_max && sx > 0.0 {
+            pieces[n] = (x, sx, f64::NAN);
+            n += 1;
+            x += (r_max * r_max - sx * sx) / (2.0 * a);
+        }
+        pieces[n] = (x, r_max, 0.0);
+        Self { nu: lambda.max(lambda_h), r_max, a, pieces }
+    }
+
+    /// The piece that holds u ≥ 0.
+    fn piece(&self, u: f64) -> (f64, f64, f64) {
+        let mut k = self.pieces[0];
+        for q in self.pieces.iter().skip(1) {
+            if u >= q.0 {
+                k = *q;
+            } else {
+                break;
+            }
+        }
+        k
     }
 
     /// s(x) (C1).
     pub(super) fn s(&self, x: f64) -> f64 {
-        self.r_max * math::tanh(self.lambda * x / self.r_max)
+        if self.nu == 0.0 {
+            return 0.0;
+        }
+        let u = x.abs();
+        let (x0, s0, slope) = self.piece(u);
+        let m = if slope.is_nan() { math::sqrt(s0 * s0 + 2.0 * self.a * (u - x0)) } else { s0 + slope * (u - x0) };
+        m.min(self.r_max).copysign(x)
     }
 
-    /// s(x)/λ, the cross term of (C5), finite at λ = 0.
-    pub(super) fn s_over_lambda(&self, x: f64) -> f64 {
-        if self.lambda == 0.0 { x } else { self.s(x) / self.lambda }
+    /// s(x)/ν, the cross term of (C5), finite at ν = 0.
+    pub(super) fn s_over_nu(&self, x: f64) -> f64 {
+        if self.nu == 0.0 { x } else { self.s(x) / self.nu }
     }
 
-    /// (r_max/λ)²·ln cosh(λx/r_max), computed without overflow.
+    /// V_e(x) = (1/ν)∫₀ˣ s, piece by piece (the deceleration curve's integral is (s³ − s0³)/(3a)).
     pub(super) fn potential(&self, x: f64) -> f64 {
-        if self.lambda == 0.0 {
+        if self.nu == 0.0 {
             return 0.5 * x * x;
         }
-        let u = (self.lambda * x / self.r_max).abs();
-        let ln_cosh = u + math::ln_1p(math::exp(-2.0 * u)) - std::f64::consts::LN_2;
-        math::powi(self.r_max / self.lambda, 2) * ln_cosh
+        let u = x.abs();
+        let mut total = 0.0;
+        for (i, &(x0, s0, slope)) in self.pieces.iter().enumerate() {
+            if u <= x0 {
+                break;
+            }
+            let end = self.pieces.get(i + 1).map_or(u, |q| q.0.min(u));
+            let d = end - x0;
+            total += if slope.is_nan() {
+                let s1 = math::sqrt(s0 * s0 + 2.0 * self.a * d);
+                (s1 * s1 * s1 - s0 * s0 * s0) / (3.0 * self.a)
+            } else {
+                s0 * d + 0.5 * slope * d * d
+            };
+        }
+        total / self.nu
     }
 }
 
@@ -68,7 +139,7 @@ pub(super) fn advance(
     let n = crate::substep_count(ts, p.filter_step_limit());
     let hs = ts / n as f64;
     let c2 = p.c2();
-    let shape = Bounded::with_limit(p, lim.max_yaw_rate);
+    let shape = Bounded::with_limits(p, &lim);
     let s_e = shape.s(e);
     let ([mut q1, mut q2, mut rc, mut rc_dot], [mut chi1, mut chi2]) = (filter, chi);
     for _ in 0..n {

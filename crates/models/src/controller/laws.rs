@@ -99,7 +99,7 @@ pub(super) struct FilteredCommand {
 
 /// Law 4, SVM + L2-gain by command-filtered backstepping (docs/law4.md):
 /// compensated errors ē = e − χ1, ζ̄ = ζ − χ2 (C4), the unconstrained
-/// rudder K·δ⁰ = T·ṙ_c + H(r) + Σα'k + c2·ζ + w·s(ē)/λ with H(r) = r + α·r³
+/// rudder K·δ⁰ = T·ṙ_c + H(r) + Σα'k + c2·ζ + w·s(ē)/ν with H(r) = r + α·r³
 /// (C5), and δ_c = δ + T_E·δ_f' + λ2·T_E·ξ + K·ζ̄ + Σβ'k with ξ = δ_f − δ
 /// (C9). `filter` = [δ_f, δ_f', r_c, ṙ_c] and `chi` = [χ1, χ2] as of t_k.
 pub(super) fn svm_l2_filtered(
@@ -115,8 +115,8 @@ pub(super) fn svm_l2_filtered(
     let e_bar = err.e - chi[0];
     let zeta_bar = err.zeta - chi[1];
     let h_r = r + p.alpha * r * r * r;
-    // The cross term w·s(ē)/λ cancels the heading stage's ē' = ζ̄ − s(ē) in V'.
-    let cross = p.heading_weight * shape.s_over_lambda(e_bar);
+    // The cross term w·s(ē)/ν cancels the heading stage's ē' = ζ̄ − s(ē) in V'.
+    let cross = p.heading_weight * shape.s_over_nu(e_bar);
     let delta_0 = (p.t * filter[3] + h_r + svm.alpha + p.c2() * err.zeta + cross) / p.k;
     let xi = filter[0] - delta;
     let delta_c = delta + p.t_e * filter[1] + p.lambda2 * p.t_e * xi + p.k * zeta_bar + svm.beta;

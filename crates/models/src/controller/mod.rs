@@ -127,6 +127,14 @@ pub struct ControllerParams {
     /// Law 4: weight w of the heading term in the Lyapunov function (C10); it
     /// scales the heading-error term of δ⁰ (C5). 1 is the paper's ½e².
     pub heading_weight: f64,
+    /// Law 4: rate λ_h of its heading stage ē' = ζ̄ − s(ē) beyond the knee (C1); below it, `lambda`.
+    pub law4_lambda: f64,
+    /// Law 4: heading error (rad) up to which its heading stage keeps the rate `lambda` (C1).
+    pub law4_knee: f64,
+    /// Law 4: share of the yaw-rate filter's a_max its heading stage may ask for to stop a turn (C1).
+    pub law4_deceleration_share: f64,
+    /// Law 4's own kernel width σ of its dictionary (normalised units); laws 1 and 3 use `sigma`.
+    pub law4_sigma: f64,
     /// Law 4's own λ1 (its yaw-rate stage, c2 = λ1·T + 1/(4μ1²), C5); laws 1 and 3 use `lambda1`.
     pub law4_lambda1: f64,
     /// Law 4's own μ1 (C5, C11); laws 1 and 3 use `mu1`.
@@ -198,6 +206,10 @@ impl ControllerParams {
         // Law 4's own gains: the settings of docs/law4.md for a ±35°, 2.3 °/s
         // gear, so that `law = 4` alone is safe (the shared λ1 = 2, μ1 = 0.25
         // ask for a bandwidth c2/T ≈ 2.4 rad/s no such gear can follow).
+        law4_lambda: 0.3,
+        law4_knee: deg(0.25),
+        law4_deceleration_share: 0.5,
+        law4_sigma: 0.6,
         law4_lambda1: 0.3,
         law4_mu1: 2.0,
         law4_eps1: 3.0,
@@ -238,6 +250,10 @@ impl ControllerParams {
         positive("filter_omega", self.filter_omega)?;
         positive("filter_margin", self.filter_margin)?;
         positive("heading_weight", self.heading_weight)?;
+        non_negative("law4_lambda", self.law4_lambda)?;
+        non_negative("law4_knee", self.law4_knee)?;
+        positive("law4_deceleration_share", self.law4_deceleration_share)?;
+        positive("law4_sigma", self.law4_sigma)?;
         non_negative("law4_lambda1", self.law4_lambda1)?;
         positive("law4_mu1", self.law4_mu1)?;
         non_negative("law4_eps1", self.law4_eps1)?;
@@ -273,6 +289,11 @@ impl ControllerParams {
     /// The learning rate ε1 of the law in use (law 4 has its own).
     fn learning_rate(&self) -> f64 {
         if self.law == Law::SvmL2Filtered { self.law4_eps1 } else { self.eps1 }
+    }
+
+    /// The kernel width σ of the law in use (law 4 has its own).
+    fn kernel_width(&self) -> f64 {
+        if self.law == Law::SvmL2Filtered { self.law4_sigma } else { self.sigma }
     }
 
     /// Whether the law in use takes the 5×5 dictionary as support vectors (law 4 has its own switch).
@@ -470,7 +491,7 @@ impl CourseController {
         let x = [r / p.svm_rate_scale, r_c_dot / p.svm_accel_scale];
         let mut phi = [0.0; DICTIONARY_SIZE];
         for (i, v) in phi.iter_mut().enumerate() {
-            *v = kernel([GRID[i / 5], GRID[i % 5]], x, p.sigma);
+            *v = kernel([GRID[i / 5], GRID[i % 5]], x, p.kernel_width());
         }
         phi
     }
@@ -490,7 +511,8 @@ impl CourseController {
             return (SvmTerms { alpha: dot(&self.h1), beta: dot(&self.h2) }, [0.0; 2]);
         }
         let [x1, x2] = if self.started { self.history } else { [x, x] };
-        let phi2 = [kernel(x1, x, p.sigma), kernel(x2, x, p.sigma)];
+        let sigma = p.kernel_width();
+        let phi2 = [kernel(x1, x, sigma), kernel(x2, x, sigma)];
         if !self.svm_active() {
             return (SvmTerms::default(), phi2);
         }
@@ -566,8 +588,9 @@ impl CourseController {
     fn evaluate_filtered(&self, inp: &ControllerInputs) -> Evaluation {
         let p = &self.params;
         // The limits cost a cubic solve, kept off the paper laws' path.
-        let r_max = p.yaw_rate_command_limits().max_yaw_rate;
-        let shape = Bounded::with_limit(p, r_max);
+        let lim = p.yaw_rate_command_limits();
+        let r_max = lim.max_yaw_rate;
+        let shape = Bounded::with_limits(p, &lim);
         let (filter, chi) = if self.started { (self.filter, self.chi) } else { command_filter::start(p, inp, r_max) };
         let err = self.errors(inp, |_, _| filter[2] - inp.yaw_rate);
         let (e, e_dot) = (err.e, err.e_dot);
@@ -915,7 +938,7 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_refused_by_name() {
-        let cases: [Mutation; 13] = [
+        let cases: [Mutation; 14] = [
             ("sigma", |p| p.sigma = 0.0),
             ("K", |p| p.k = 0.0),
             ("T", |p| p.t = -1.0),
@@ -925,6 +948,7 @@ mod tests {
             ("eps2", |p| p.eps2 = f64::NAN),
             ("command_limit", |p| p.command_limit = 0.0),
             ("lambda", |p| p.lambda = f64::INFINITY),
+            ("law4_lambda", |p| p.law4_lambda = -0.1),
             ("law4_mu1", |p| p.law4_mu1 = 0.0),
             ("law4_eps1", |p| p.law4_eps1 = -1.0),
             ("off_heading_limit", |p| p.off_heading_limit = 0.0),
@@ -1009,12 +1033,47 @@ mod tests {
         assert_eq!((o.delta_filtered, o.chi1, o.chi2, o.yaw_rate_command), (0.05, 0.0, 0.0, 0.01));
         assert_eq!(o.zeta, 0.0);
         assert!((o.rudder_command - 0.05).abs() < 1e-15);
-        // (C5) with ṙ_c = 0, ζ = 0, ē = e: K·δ⁰ = H(r) + w·s(e)/λ, s(e) = r_max·tanh(λe/r_max).
+        // (C5) with ṙ_c = 0, ζ = 0, ē = e: K·δ⁰ = H(r) + w·s(e)/ν. At e = 0.3 rad s is past
+        // the knee (slope λ) and the steeper λ_h: on the curve of constant deceleration a.
         let h = 0.01 + p.alpha * 1e-6;
-        let r_max = p.yaw_rate_command_limits().max_yaw_rate;
-        let cross = p.heading_weight * r_max * (p.lambda * 0.3 / r_max).tanh() / p.lambda;
-        assert!((o.delta_d - (h + cross) / p.k).abs() < 1e-15);
+        let lim = p.yaw_rate_command_limits();
+        let (r_max, a) = (lim.max_yaw_rate, 0.5 * lim.max_yaw_accel);
+        let s_knee = p.lambda * p.law4_knee;
+        let (s1, x1) = (a / p.law4_lambda, p.law4_knee + (a / p.law4_lambda - s_knee) / p.law4_lambda);
+        let s = (s1 * s1 + 2.0 * a * (0.3 - x1)).sqrt().min(r_max);
+        let cross = p.heading_weight * s / p.law4_lambda;
+        assert!((o.delta_d - (h + cross) / p.k).abs() < 1e-15, "{} vs {}", o.delta_d, (h + cross) / p.k);
         assert!(cross < p.heading_weight * 0.3, "s bounds the heading feedback");
+    }
+
+    #[test]
+    fn law4_heading_feedback_is_continuous_monotone_and_within_its_deceleration() {
+        // (C1): the pieces join, s never falls, s' ≤ ν = max(λ, λ_h), s·s' ≤ a beyond the
+        // steep piece, and V_e' = s/ν (C10) where V_e is computed piece by piece.
+        for p in [law4(), ControllerParams { k: 0.10942, t: 64.45, alpha: 15693.0, ..law4() }] {
+            let lim = p.yaw_rate_command_limits();
+            let shape = Bounded::with_limits(&p, &lim);
+            let (nu, a) = (p.lambda.max(p.law4_lambda), 0.5 * lim.max_yaw_accel);
+            let h = 1e-6;
+            let mut prev = 0.0;
+            for i in 1..20_000 {
+                let x = i as f64 * 1e-4;
+                let s = shape.s(x);
+                assert!(s >= prev && s > 0.0 && s <= lim.max_yaw_rate, "s({x}) = {s}");
+                assert!(s - prev <= nu * 1e-4 * (1.0 + 1e-9), "slope at {x}");
+                let slope = (shape.s(x + h) - shape.s(x - h)) / (2.0 * h);
+                if x > p.law4_knee && s < lim.max_yaw_rate * (1.0 - 1e-6) {
+                    assert!(s * slope <= a * (1.0 + 1e-4) || slope <= p.law4_lambda * (1.0 + 1e-6), "s·s' at {x}");
+                }
+                let dv = (shape.potential(x + h) - shape.potential(x - h)) / (2.0 * h);
+                assert!((dv - s / nu).abs() <= 1e-6 * (s / nu).max(1e-3), "V_e' at {x}: {dv} vs {}", s / nu);
+                assert_eq!(shape.s(-x), -s);
+                prev = s;
+            }
+            assert_eq!((shape.s(0.0), shape.potential(0.0)), (0.0, 0.0));
+            // Below the knee the paper's λ, unchanged.
+            assert_eq!(shape.s(0.5 * p.law4_knee), p.lambda * 0.5 * p.law4_knee);
+        }
     }
 
     #[test]
