@@ -156,7 +156,8 @@ fn bad_sea_parameters_are_refused_by_name() {
 fn the_wave_filter_halves_rudder_activity_without_losing_the_heading() {
     let stored = stored();
     let mut met = Vec::new();
-    for (ship, law) in [(Ship::Nomoto, 1), (Ship::Nomoto, 2), (Ship::Mariner, 2)] {
+    for (ship, law) in [(Ship::Nomoto, 1), (Ship::Nomoto, 2), (Ship::Mariner, 2), (Ship::Nomoto, 4), (Ship::Mariner, 4)]
+    {
         let (row, _) = wave_row(ship, law, 1);
         let old = stored.waves.iter().find(|r| r.ship == ship && r.law == law).expect("stored wave row");
         let what = format!("{ship:?} law {law}");
@@ -264,11 +265,11 @@ fn the_wave_filter_example_through_the_fmus_is_the_in_process_run() {
 }
 
 #[test]
-fn law4_in_waves_loses_its_heading_to_its_own_rate_budget_and_its_svm() {
-    // The diagnosis EXPERIMENTS.md ("Law 4 in waves: what breaks it") gives:
-    // without the filter, law 4 at its start values wanders on the NomotoShip;
-    // taking out its SVM or its own 2 °/s rate budget each brings the LF
-    // heading error down by more than half.
+fn law4_without_the_wave_filter_loses_its_heading_to_its_own_rate_budget_and_its_svm() {
+    // The diagnosis EXPERIMENTS.md ("Law 4 in waves") gives: without the
+    // filter, law 4 at its start values wanders on the NomotoShip; taking out
+    // its SVM or its own 2 °/s rate budget each brings the LF heading error
+    // down by more than half.
     use autopilot::{Law4Variant, law4_wave_row};
     let stored = stored();
     let mut lf = std::collections::HashMap::new();
@@ -288,16 +289,23 @@ fn law4_in_waves_loses_its_heading_to_its_own_rate_budget_and_its_svm() {
     }
     let start = lf[&Law4Variant::StartValues];
     assert!(lf[&Law4Variant::SvmOff] < 0.5 * start && lf[&Law4Variant::NoRateBudget] < 0.5 * start, "{lf:?}");
+    // With the filter every variant holds it, and keeps its rudder calm,
+    // except with the calm-water learning rate: the reason law4_wave_eps1 exists.
+    for r in &stored.law4_waves {
+        let calm_rate = r.variant == Law4Variant::CalmLearningRate;
+        assert!(r.with.lf_heading_rmse_deg < 6.0, "{r:?}");
+        assert_eq!(r.with.rudder_rate_rms_deg_s > 0.5 * r.without.rudder_rate_rms_deg_s, calm_rate, "{r:?}");
+    }
     // Its own rate budget is what saturates: at start values the RMS rudder rate sits at the filter's limit.
     let row = stored.waves.iter().find(|r| r.ship == Ship::Nomoto && r.law == 4).expect("law 4 row");
     assert!(row.without.rudder_rate_rms_deg_s > 0.9 * 2.0, "{row:?}");
 }
 
 #[test]
-fn with_a_real_steering_gear_only_law4_without_its_svm_holds_the_heading_in_waves() {
+fn with_a_real_steering_gear_only_law4_holds_the_heading_in_waves() {
     // EXPERIMENTS.md: the NomotoShip of the wave study with the ±35°, 2.3 °/s
-    // gear. The filtered runs of laws 1–3 and of law 4 at its start values
-    // lose the heading (LF error above 5°); law 4 with svm_enabled = false holds it.
+    // gear. The filtered runs of laws 1–3 lose the heading (LF error above
+    // 5°); law 4 holds it, with its SVM and without.
     use autopilot::{GEAR_WAVE_CONTENDERS, gear_wave_row};
     let stored = stored();
     assert_eq!(stored.gear_waves.len(), GEAR_WAVE_CONTENDERS.len());
@@ -316,6 +324,6 @@ fn with_a_real_steering_gear_only_law4_without_its_svm_holds_the_heading_in_wave
             "geared law {law} svm {svm}: LF {:.3}° → {:.3}°",
             old.without.lf_heading_rmse_deg, old.with.lf_heading_rmse_deg
         );
-        assert_eq!(old.with.lf_heading_rmse_deg < 5.0, law == 4 && !svm, "law {law} svm {svm}: {old:?}");
+        assert_eq!(old.with.lf_heading_rmse_deg < 5.0, law == 4, "law {law} svm {svm}: {old:?}");
     }
 }

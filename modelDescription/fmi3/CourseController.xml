@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CourseController" instantiationToken="{35882541-2ae9-5861-a5e6-3b1fa6694000}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="CourseController" instantiationToken="{6242fd43-e927-53de-8763-6ee805f70502}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -105,6 +105,7 @@
     <Float64 name="wave_heading_estimate" valueReference="98" description="Wave filter: estimated wave-frequency yaw ψ̂_w (0 when off)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
     <Float64 name="yaw_bias_estimate" valueReference="99" description="Wave filter: estimated bias b̂ of T·r&apos; + b = K·δ (the yaw damping, model error and slow disturbances; 0 when off)" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="deg/s"/>
     <Boolean name="wave_filter_derive_gains" valueReference="100" description="Wave filter: true = bandwidth sqrt(wave_filter_peak_frequency / T) and rate gain 1/T from the nominal T (wave_filter_bandwidth and wave_filter_rate_gain unused), false = those two as set" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="law4_wave_eps1" valueReference="105" description="Law 4: learning rate ε1 of its tuning law (C12) with the wave filter on, in place of law4_eps1" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0" start="0.1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies="1 2 3 4 5 6"/>

@@ -309,12 +309,19 @@ pub enum Law4Variant {
     NoRateBudget,
     /// Both.
     SvmOffNoRateBudget,
+    /// `law4_wave_eps1` = `law4_eps1` (3): the calm-water learning rate in the seaway too.
+    CalmLearningRate,
 }
 
 impl Law4Variant {
     /// In table order.
-    pub const ALL: [Law4Variant; 4] =
-        [Law4Variant::StartValues, Law4Variant::SvmOff, Law4Variant::NoRateBudget, Law4Variant::SvmOffNoRateBudget];
+    pub const ALL: [Law4Variant; 5] = [
+        Law4Variant::StartValues,
+        Law4Variant::SvmOff,
+        Law4Variant::NoRateBudget,
+        Law4Variant::SvmOffNoRateBudget,
+        Law4Variant::CalmLearningRate,
+    ];
 
     fn label(self) -> &'static str {
         match self {
@@ -322,6 +329,7 @@ impl Law4Variant {
             Law4Variant::SvmOff => "svm_enabled = false",
             Law4Variant::NoRateBudget => "filter_rudder_rate_limit = 20 °/s",
             Law4Variant::SvmOffNoRateBudget => "both",
+            Law4Variant::CalmLearningRate => "law4_wave_eps1 = law4_eps1 = 3",
         }
     }
 
@@ -331,6 +339,9 @@ impl Law4Variant {
         }
         if matches!(self, Law4Variant::NoRateBudget | Law4Variant::SvmOffNoRateBudget) {
             c.filter_rudder_rate_limit = 20.0 * DEG_TO_RAD;
+        }
+        if self == Law4Variant::CalmLearningRate {
+            c.law4_wave_eps1 = c.law4_eps1;
         }
     }
 }
@@ -801,13 +812,17 @@ fn law4_wave_report(o: &mut String, r: &AutopilotResults) {
     }
     let _ = writeln!(
         o,
-        "\n### Law 4 in waves: what breaks it\n\nLaw 4 keeps its rudder inside its own command filter's rate limit R = \
-         `filter_rudder_rate_limit` (2 °/s, for the ±35°, 2.3 °/s gear). In the seaway its demand at the wave \
-         frequency alone asks for more than R, so the filter is rate-saturated nearly all the time (RMS rudder rate \
-         ≈ R above) and the low-frequency part of the command is lost: the compensating signals χ take up the \
-         deficit, the compensated errors the law and its tuning see stay small, and the heading wanders. The same \
-         study with one thing changed (LF error, RMS rudder rate, mean |δ|; without → with the wave filter; \
-         [docs/law4.md](docs/law4.md), *Law 4 in a seaway*):\n"
+        "\n### Law 4 in waves: its seaway mode\n\nWithout the wave filter law 4 keeps its rudder inside its own command \
+         filter's rate limit R = `filter_rudder_rate_limit` (2 °/s, for the ±35°, 2.3 °/s gear). In the seaway its \
+         demand at the wave frequency alone asks for more than R, so the filter is rate-saturated nearly all the time \
+         (RMS rudder rate ≈ R above) and the low-frequency part of the command is lost: the compensating signals χ \
+         take up the deficit, the compensated errors the law and its tuning see stay small, and the heading wanders. \
+         With `wave_filter_enabled` law 4 runs in its seaway mode ([docs/law4.md](docs/law4.md), *Law 4 in a \
+         seaway*): its yaw-rate command follows the analytic derivative a_d + s'(e)·(r_d − r̂) of the estimate instead \
+         of differentiating ψ̂ at ω_f, corrected at ω_o/3 and smoothed at 2ω_o; its SVM learns at \
+         `law4_wave_eps1` = 0.1 instead of 3; λ, λ1 and w are capped at their start values × 10.31 s / T (no change \
+         on the paper's ship; on the Mariner 0.016, 0.048 1/s and 0.056 1/s). The same study with one thing changed \
+         (LF error, RMS rudder rate, mean |δ|; without → with the wave filter):\n"
     );
     let _ = writeln!(
         o,
@@ -882,11 +897,16 @@ fn law4_wave_report(o: &mut String, r: &AutopilotResults) {
             let _ = writeln!(
                 o,
                 "\n{}: without the filter, law 4's LF error is {:.2}° at its start values, {:.2}° with its SVM off, \
-                 {:.2}° without its own rate budget.",
+                 {:.2}° without its own rate budget; with the filter {:.2}°, {:.2}° and {:.2}° (switching the SVM off \
+                 changes the filtered LF error by {:+.0} %).",
                 ship_label(ship),
                 a.without.lf_heading_rmse_deg,
                 b.without.lf_heading_rmse_deg,
-                c.without.lf_heading_rmse_deg
+                c.without.lf_heading_rmse_deg,
+                a.with.lf_heading_rmse_deg,
+                b.with.lf_heading_rmse_deg,
+                c.with.lf_heading_rmse_deg,
+                100.0 * (b.with.lf_heading_rmse_deg / a.with.lf_heading_rmse_deg - 1.0)
             );
         }
     }

@@ -276,6 +276,9 @@ fmi2::fmu_variables! {
     WAVE_FILTER_DERIVE_GAINS = 100: boolean("wave_filter_derive_gains", "Wave filter: true = bandwidth sqrt(wave_filter_peak_frequency / T) and rate gain 1/T from the nominal T (wave_filter_bandwidth and wave_filter_rate_gain unused), false = those two as set")
         .parameter().bool_start(P.wave_filter.derive_gains)
         => field(m.controller.params.wave_filter.derive_gains);
+    LAW4_WAVE_EPS1 = 105: real via gain("law4_wave_eps1", "Law 4: learning rate ε1 of its tuning law (C12) with the wave filter on, in place of law4_eps1")
+        .start(P.law4_wave_eps1).unit(units::PER_S).min(0.0)
+        => field(m.controller.params.law4_wave_eps1);
 }
 
 /// CourseController as an FMU: the controller, its held inputs, and the

@@ -17,14 +17,20 @@ pub(super) struct Bounded {
 }
 
 impl Bounded {
-    /// s with the controller's λ and the yaw-rate limit `r_max`.
+    /// s with law 4's λ and the yaw-rate limit `r_max`.
     pub(super) fn with_limit(p: &ControllerParams, r_max: f64) -> Self {
-        Self { lambda: p.lambda, r_max }
+        Self { lambda: p.law4_lambda(), r_max }
     }
 
     /// s(x) (C1).
     pub(super) fn s(&self, x: f64) -> f64 {
         self.r_max * math::tanh(self.lambda * x / self.r_max)
+    }
+
+    /// s'(x) = λ·(1 − tanh²(λx/r_max)), for the yaw-rate command's derivative in a seaway.
+    pub(super) fn slope(&self, x: f64) -> f64 {
+        let t = math::tanh(self.lambda * x / self.r_max);
+        self.lambda * (1.0 - t * t)
     }
 
     /// s(x)/λ, the cross term of (C5), finite at λ = 0.
@@ -50,13 +56,48 @@ pub(super) fn start(p: &ControllerParams, inp: &ControllerInputs, r_max: f64) ->
     ([clamp(inp.rudder_angle, -m, m), 0.0, clamp(inp.yaw_rate, -r_max, r_max), 0.0], [0.0; 2])
 }
 
+/// The yaw-rate command r_c⁰ = r_d + s(e) of a sample and its derivative
+/// ṙ_c⁰ = a_d + s'(e)·(r_d − r), computed from the yaw rate r the law is given
+/// (the wave filter's estimate r̂ in a seaway).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub(super) struct RateCommand {
+    pub value: f64,
+    pub derivative: f64,
+}
+
+/// How the yaw-rate command filter (C2) follows r_c⁰: `gain` on the error
+/// r_c⁰ − r_c plus `feedforward`·ṙ_c⁰, its derivative smoothed at 2·`omega`.
+/// Without the wave filter: the critically damped filter at ω_f
+/// (gain ½ω_f, no feedforward). In a seaway (wave filter on) the filter may
+/// not be faster than the estimate ψ̂, r̂ it is fed: ψ̂' carries the
+/// observer's innovation l₁·ỹ (compass noise and what is left of the waves),
+/// and ω_f = 10 rad/s differentiates it into T·ṙ_c, which reaches δ⁰ with the
+/// gain T/K (11 s² on the paper's ship, 589 s² on the Mariner). There r_c
+/// follows the analytic derivative of r_c⁰, which needs the smooth r̂
+/// instead of ψ̂', corrects toward r_c⁰ at ω_o/3 and smooths at 2·ω_o, with
+/// ω_o the wave filter's bandwidth.
+struct RateFollowing {
+    gain: f64,
+    feedforward: f64,
+    omega: f64,
+}
+
+fn rate_following(p: &ControllerParams) -> RateFollowing {
+    if p.wave_filter.enabled {
+        let wo = p.wave_filter.gains(p.t).bandwidth;
+        RateFollowing { gain: wo / 3.0, feedforward: 1.0, omega: wo }
+    } else {
+        RateFollowing { gain: 0.5 * p.filter_omega, feedforward: 0.0, omega: p.filter_omega }
+    }
+}
+
 /// The filters (C6) driven over one sample `ts` by the held targets δ⁰ and
 /// r_c⁰, and the compensating signals (C7) with e held, by forward Euler in
 /// sub-steps short against the filter and the χ2 dynamics.
 pub(super) fn advance(
     p: &ControllerParams,
     delta_0: f64,
-    r_c0: f64,
+    r_c0: RateCommand,
     e: f64,
     (filter, chi): ([f64; 4], [f64; 2]),
     ts: f64,
@@ -64,7 +105,9 @@ pub(super) fn advance(
     let (m, rate, w) = (p.filter_rudder_limit, p.filter_rudder_rate_limit, p.filter_omega);
     let lim = p.yaw_rate_command_limits();
     let delta_target = clamp(delta_0, -m, m);
-    let r_target = clamp(r_c0, -lim.max_yaw_rate, lim.max_yaw_rate);
+    let r_target = clamp(r_c0.value, -lim.max_yaw_rate, lim.max_yaw_rate);
+    let follow = rate_following(p);
+    let feedforward = follow.feedforward * r_c0.derivative;
     let n = crate::substep_count(ts, p.filter_step_limit());
     let hs = ts / n as f64;
     let c2 = p.c2();
@@ -75,15 +118,15 @@ pub(super) fn advance(
         // (C6) critically damped, rate- and magnitude-limited:
         // q' = q_dot, q_dot' = 2ω(S_R(½ω(S_M(q⁰) − q)) − q_dot).
         let q2_target = clamp(0.5 * w * (delta_target - q1), -rate, rate);
-        let rc_dot_target = clamp(0.5 * w * (r_target - rc), -lim.max_yaw_accel, lim.max_yaw_accel);
+        let rc_dot_target = clamp(feedforward + follow.gain * (r_target - rc), -lim.max_yaw_accel, lim.max_yaw_accel);
         // (C7) T·χ2' = −c2·χ2 − K(δ_f − δ⁰), χ1' = −(s(e) − s(e − χ1)) + χ2 − (r_c − r_c⁰)
         // (−λ·χ1 + … where s is linear), with e held over the sample.
         let chi2_dot = (-c2 * chi2 - p.k * (q1 - delta_0)) / p.t;
-        let chi1_dot = -(s_e - shape.s(e - chi1)) + chi2 - (rc - r_c0);
+        let chi1_dot = -(s_e - shape.s(e - chi1)) + chi2 - (rc - r_c0.value);
         q1 = clamp(q1 + hs * q2, -m, m);
         q2 += hs * 2.0 * w * (q2_target - q2);
         rc = clamp(rc + hs * rc_dot, -lim.max_yaw_rate, lim.max_yaw_rate);
-        rc_dot += hs * 2.0 * w * (rc_dot_target - rc_dot);
+        rc_dot += hs * 2.0 * follow.omega * (rc_dot_target - rc_dot);
         chi1 += hs * chi1_dot;
         chi2 += hs * chi2_dot;
     }

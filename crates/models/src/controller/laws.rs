@@ -116,13 +116,13 @@ pub(super) fn svm_l2_filtered(
     let zeta_bar = err.zeta - chi[1];
     let h_r = r + p.alpha * r * r * r;
     // The cross term w·s(ē)/λ cancels the heading stage's ē' = ζ̄ − s(ē) in V'.
-    let cross = p.heading_weight * shape.s_over_lambda(e_bar);
+    let cross = p.law4_heading_weight() * shape.s_over_lambda(e_bar);
     let delta_0 = (p.t * filter[3] + h_r + svm.alpha + p.c2() * err.zeta + cross) / p.k;
     let xi = filter[0] - delta;
     let delta_c = delta + p.t_e * filter[1] + p.lambda2 * p.t_e * xi + p.k * zeta_bar + svm.beta;
     FilteredCommand {
         command: Command { delta_d: delta_0, xi, delta_c },
         zeta_bar,
-        heading_potential: p.heading_weight * shape.potential(e_bar),
+        heading_potential: p.law4_heading_weight() * shape.potential(e_bar),
     }
 }

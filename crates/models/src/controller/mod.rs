@@ -135,6 +135,9 @@ pub struct ControllerParams {
     pub law4_eps1: f64,
     /// Law 4's support vectors (the 5×5 dictionary when true); laws 1 and 3 use `svm_dictionary`.
     pub law4_svm_dictionary: bool,
+    /// Law 4's learning rate ε1 with the wave filter on, in place of `law4_eps1`: the
+    /// tuning (C12) integrates ζ̄, which carries what the filter lets through of the waves.
+    pub law4_wave_eps1: f64,
     /// Heading error |ψ_d − ψ| beyond which the off-heading alarm counts (rad).
     pub off_heading_limit: f64,
     /// How long (s) the error must stay beyond `off_heading_limit` before the alarm.
@@ -149,6 +152,9 @@ pub const DICTIONARY_SIZE: usize = 25;
 
 /// Grid coordinates of the dictionary along each normalised axis.
 const GRID: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
+
+/// The nominal T (s) law 4's start gains were set for: the paper's ship.
+pub const LAW4_DESIGN_T: f64 = 10.31;
 
 /// Longest internal step of law 4's command filter and compensating signals (s).
 const FILTER_MAX_STEP: f64 = 0.01;
@@ -202,6 +208,10 @@ impl ControllerParams {
         law4_mu1: 2.0,
         law4_eps1: 3.0,
         law4_svm_dictionary: true,
+        // In a seaway the SVM learns at the paper's ε1 = 0.1, thirty times slower than in calm water: with
+        // law4_eps1 = 3 the tuning turns what the wave filter lets through of
+        // the waves into 1.9 °/s of rudder rate on the paper's ship (docs/law4.md).
+        law4_wave_eps1: 0.1,
         // Off-heading alarm: 5° for 30 s. Autopilots offer limits of a few
         // degrees and a delay of tens of seconds (MSC.64(67) Annex 3 leaves
         // both to the officer of the watch); 30 s keeps the paper scenario's
@@ -241,6 +251,7 @@ impl ControllerParams {
         non_negative("law4_lambda1", self.law4_lambda1)?;
         positive("law4_mu1", self.law4_mu1)?;
         non_negative("law4_eps1", self.law4_eps1)?;
+        non_negative("law4_wave_eps1", self.law4_wave_eps1)?;
         positive("off_heading_limit", self.off_heading_limit)?;
         non_negative("off_heading_delay", self.off_heading_delay)?;
         if self.filter_margin > 1.0 {
@@ -265,14 +276,45 @@ impl ControllerParams {
         )
     }
 
-    /// c2 = λ1·T + 1/(4μ1²), the ζ̄ gain of law 4 (eq. C5), with law 4's own λ1, μ1.
+    /// c2 = λ1·T + 1/(4μ1²), the ζ̄ gain of law 4 (eq. C5), with law 4's own λ1
+    /// ([`ControllerParams::law4_rate`]) and μ1.
     fn c2(&self) -> f64 {
-        self.law4_lambda1 * self.t + 1.0 / (4.0 * self.law4_mu1 * self.law4_mu1)
+        self.law4_rate(self.law4_lambda1, Self::PAPER.law4_lambda1) * self.t
+            + 1.0 / (4.0 * self.law4_mu1 * self.law4_mu1)
     }
 
-    /// The learning rate ε1 of the law in use (law 4 has its own).
+    /// A rate gain of law 4 (λ, λ1 or w, all in 1/s) as it runs: as set in
+    /// calm water; in a seaway (wave filter on) at most its start value
+    /// `start` × [`LAW4_DESIGN_T`] / T. Reason: a stage of bandwidth λ1 asks
+    /// λ1·T/K of rudder per rad/s of yaw rate, so on a ship slower than the
+    /// one the start values were set for the same bandwidth turns what the
+    /// wave filter lets through into rudder beyond law 4's rate budget (on the
+    /// Mariner, T/K = 589 s²: 177 s of rudder per rad/s, against PD's 50 s).
+    /// Capped, law 4 keeps the start values' λ1·T, λ·T and w·T (3.1, 1.0 and
+    /// 3.6): no stage faster, against the ship's own time constant, than on
+    /// the paper's ship; a gain set lower stays as set.
+    fn law4_rate(&self, gain: f64, start: f64) -> f64 {
+        if self.wave_filter.enabled { gain.min(start * LAW4_DESIGN_T / self.t) } else { gain }
+    }
+
+    /// λ of law 4's heading stage s(e) (C1), capped in a seaway ([`ControllerParams::law4_rate`]).
+    fn law4_lambda(&self) -> f64 {
+        self.law4_rate(self.lambda, Self::PAPER.lambda)
+    }
+
+    /// w of law 4's heading term (C5, C10), capped in a seaway ([`ControllerParams::law4_rate`]).
+    fn law4_heading_weight(&self) -> f64 {
+        self.law4_rate(self.heading_weight, Self::PAPER.heading_weight)
+    }
+
+    /// The learning rate ε1 of the law in use (law 4 has its own, and one
+    /// more for a seaway: with the wave filter on).
     fn learning_rate(&self) -> f64 {
-        if self.law == Law::SvmL2Filtered { self.law4_eps1 } else { self.eps1 }
+        match self.law {
+            Law::SvmL2Filtered if self.wave_filter.enabled => self.law4_wave_eps1,
+            Law::SvmL2Filtered => self.law4_eps1,
+            _ => self.eps1,
+        }
     }
 
     /// Whether the law in use takes the 5×5 dictionary as support vectors (law 4 has its own switch).
@@ -395,8 +437,8 @@ pub struct Evaluation {
     /// Law 4: the filter and χ state used at this sample.
     filter: [f64; 4],
     chi: [f64; 2],
-    /// Law 4: the unfiltered yaw-rate command r_c⁰ = r_d + λe.
-    r_c0: f64,
+    /// Law 4: the unfiltered yaw-rate command r_c⁰ = r_d + s(e) and its derivative.
+    r_c0: command_filter::RateCommand,
 }
 
 impl Evaluation {
@@ -555,7 +597,7 @@ impl CourseController {
             err1: zeta,
             filter,
             chi,
-            r_c0,
+            r_c0: command_filter::RateCommand { value: r_c0, derivative: 0.0 },
         }
     }
 
@@ -571,7 +613,10 @@ impl CourseController {
         let (filter, chi) = if self.started { (self.filter, self.chi) } else { command_filter::start(p, inp, r_max) };
         let err = self.errors(inp, |_, _| filter[2] - inp.yaw_rate);
         let (e, e_dot) = (err.e, err.e_dot);
-        let r_c0 = inp.yaw_rate_desired + shape.s(e);
+        let r_c0 = command_filter::RateCommand {
+            value: inp.yaw_rate_desired + shape.s(e),
+            derivative: inp.yaw_accel_desired + shape.slope(e) * e_dot,
+        };
         let kernel_at = [inp.yaw_rate, filter[3]];
         let (svm, phi2) = self.svm_terms([e, e_dot], kernel_at);
         let law = laws::svm_l2_filtered(p, inp, &err, svm, &shape, filter, chi);
@@ -993,6 +1038,61 @@ mod tests {
         println!("heading RMSE: law 4 at start values {ok:.3}°, with the shared λ1, μ1 {bad:.3}°, PD {pd:.3}°");
         assert!(bad > 20.0, "the failure this guards against no longer shows");
         assert!(ok < 1.1 * pd, "law 4 at its start values: {ok}° against PD's {pd}°");
+    }
+
+    #[test]
+    fn law4_in_a_seaway_caps_its_rates_at_the_paper_ships_time_scale() {
+        let calm = ControllerParams { law: Law::SvmL2Filtered, t: 64.45, ..Default::default() };
+        let sea = ControllerParams {
+            wave_filter: WaveFilterParams { enabled: true, ..WaveFilterParams::OFF },
+            ..calm.clone()
+        };
+        // Calm water: as set, whatever T.
+        assert_eq!((calm.law4_lambda(), calm.law4_heading_weight()), (calm.lambda, calm.heading_weight));
+        assert_eq!(calm.c2(), calm.law4_lambda1 * calm.t + 1.0 / (4.0 * calm.law4_mu1 * calm.law4_mu1));
+        // A seaway on a ship slower than the paper's: λ·T, λ1·T and w·T of the paper's ship.
+        let kappa = LAW4_DESIGN_T / 64.45;
+        assert!((sea.law4_lambda() - 0.1 * kappa).abs() < 1e-15);
+        assert!((sea.law4_heading_weight() - 0.35 * kappa).abs() < 1e-15);
+        assert!((sea.c2() - (0.3 * kappa * 64.45 + 1.0 / 16.0)).abs() < 1e-12);
+        // A gain set below the cap stays as set; a faster ship keeps its start values.
+        let low = ControllerParams { lambda: 0.01, ..sea.clone() };
+        assert_eq!(low.law4_lambda(), 0.01);
+        let fast = ControllerParams { t: 5.0, ..sea.clone() };
+        assert_eq!((fast.law4_lambda(), fast.law4_heading_weight()), (0.1, 0.35));
+        // The seaway's learning rate replaces law4_eps1 only with the filter on, and only for law 4.
+        assert_eq!((calm.learning_rate(), sea.learning_rate()), (calm.law4_eps1, sea.law4_wave_eps1));
+        let law1 = ControllerParams { law: Law::SvmL2, ..sea.clone() };
+        assert_eq!(law1.learning_rate(), law1.eps1);
+    }
+
+    #[test]
+    fn law4_in_a_seaway_takes_its_yaw_rate_commands_derivative_from_the_estimate() {
+        use command_filter::{RateCommand, advance};
+        let calm = ControllerParams { law: Law::SvmL2Filtered, ..Default::default() };
+        let sea = ControllerParams {
+            wave_filter: WaveFilterParams { enabled: true, ..WaveFilterParams::OFF },
+            ..calm.clone()
+        };
+        let wo = sea.wave_filter.gains(sea.t).bandwidth;
+        // r_c on its command, moving at ṙ_c⁰ = 1e-4 rad/s²: in a seaway the
+        // filter keeps following the analytic derivative; in calm water it
+        // only sees the (here zero) error r_c⁰ − r_c and ṙ_c decays.
+        let (r, a) = (0.01, 1e-4);
+        let filter = [0.0, 0.0, r, a];
+        let cmd = RateCommand { value: r, derivative: a };
+        let ([.., rc, rc_dot], _) = advance(&sea, 0.0, cmd, 0.0, (filter, [0.0; 2]), 0.1);
+        assert!((rc_dot - a).abs() < 1e-3 * a && (rc - (r + 0.1 * a)).abs() < 1e-9, "{rc} {rc_dot}");
+        let ([.., rc_dot_calm], _) = advance(&calm, 0.0, cmd, 0.0, (filter, [0.0; 2]), 0.1);
+        assert!(rc_dot_calm < 0.5 * a, "{rc_dot_calm}");
+        // A jump of the command (what compass noise makes of s(e) at a
+        // sample): in a seaway ṙ_c answers with at most ω_o/3 per unit of it,
+        // in calm water with the 10 rad/s filter's ½ω_f, over fifty times more.
+        let jump = RateCommand { value: r + 1e-5, derivative: 0.0 };
+        let at_rest = [0.0, 0.0, r, 0.0];
+        let ([.., kick_sea], _) = advance(&sea, 0.0, jump, 0.0, (at_rest, [0.0; 2]), 0.1);
+        let ([.., kick_calm], _) = advance(&calm, 0.0, jump, 0.0, (at_rest, [0.0; 2]), 0.1);
+        assert!(kick_sea <= wo / 3.0 * 1e-5 && kick_calm > 50.0 * kick_sea, "{kick_sea} vs {kick_calm}");
     }
 
     fn law4() -> ControllerParams {

@@ -196,10 +196,19 @@ impl Default for WaveFilterParams {
 /// Observer state [ξ̂₁, ξ̂₂, ψ̂, r̂, b̂].
 pub type State = [f64; 5];
 
-/// The state at the first sample: ψ̂ = y, r̂ = y_r, no wave, and the bias
-/// that puts the model at rest (r̂' = 0).
+/// The state at the first sample: ψ̂ = y, r̂ = 0, no wave, and the bias
+/// that puts the model at rest (r̂' = 0): the filter is engaged on a steady
+/// course. Not r̂ = y_r: in a seaway the measured yaw rate at one instant is
+/// mostly the waves' (0.8 °/s RMS in the ships' typical sea, against a
+/// low-frequency rate of 0 on a steady course), an error the estimate sheds
+/// only at ω_o (in about 30 s on the Mariner) while the law answers it with
+/// rudder: on the Mariner, whose damping H(r) = r + α·r³ has α = 15693 s²,
+/// up to 8° the wrong way in the first seconds, a heading error of 5° and
+/// an LF error over the wave study of 0.9–6.9° instead of 0.4–1.2° (law 4,
+/// seeds 1–6). A ship that is turning when the filter starts costs the
+/// estimate the same decay the other way.
 pub(super) fn start(p: &ControllerParams, inp: &ControllerInputs) -> State {
-    [0.0, 0.0, inp.heading, inp.yaw_rate, p.k * inp.rudder_angle]
+    [0.0, 0.0, inp.heading, 0.0, p.k * inp.rudder_angle]
 }
 
 /// `inp` with the heading and yaw rate replaced by the estimates of `x`.
@@ -315,6 +324,15 @@ mod tests {
             let last = without.last().unwrap();
             assert!((last.1 - slow(last.0)).abs() < 1e-3);
         }
+    }
+
+    #[test]
+    fn the_filter_starts_on_a_steady_course() {
+        // The measured yaw rate at the first sample is taken for the waves':
+        // r̂ = 0, ψ̂ = y, the bias at rest.
+        let p = params();
+        let inp = ControllerInputs { heading: 0.02, yaw_rate: 0.01, rudder_angle: 0.03, ..Default::default() };
+        assert_eq!(start(&p, &inp), [0.0, 0.0, 0.02, 0.0, p.k * 0.03]);
     }
 
     #[test]
