@@ -627,6 +627,11 @@ pub fn turn_meets(t: &Turn) -> bool {
     t.worst_rate_error.is_some_and(|e| e <= 0.05) && t.overshoot_deg <= 1.0
 }
 
+/// File name of the wave study's figure of `ship` and `law` (PD's keeps the name it had).
+fn wave_figure(ship: Ship, law: i32) -> String {
+    if law == 2 { format!("waves-{}.svg", stem(ship)) } else { format!("waves-{}-law{law}.svg", stem(ship)) }
+}
+
 /// Writes the figures of these studies into `dir`.
 pub fn figures(dir: &std::path::Path, runs: &AutopilotRuns) -> Result<(), String> {
     use crate::plot::{self, Panel, Series};
@@ -636,8 +641,8 @@ pub fn figures(dir: &std::path::Path, runs: &AutopilotRuns) -> Result<(), String
         (v.iter().map(|s| s.time).collect::<Vec<_>>(), v.iter().map(|s| f(s)).collect::<Vec<_>>())
     };
     let deg = |v: f64| v / DEG_TO_RAD;
-    for ship in [Ship::Nomoto, Ship::Mariner] {
-        let Some((_, law, [without, with])) = runs.waves.iter().find(|(s, l, _)| *s == ship && *l == 2) else {
+    for (ship, figure_law) in [(Ship::Nomoto, 2), (Ship::Mariner, 2), (Ship::Nomoto, 4), (Ship::Mariner, 4)] {
+        let Some((_, law, [without, with])) = runs.waves.iter().find(|(s, l, _)| *s == ship && *l == figure_law) else {
             continue;
         };
         let series = |label: &str, x: &[AutopilotSample], f: &dyn Fn(&AutopilotSample) -> f64| {
@@ -655,7 +660,7 @@ pub fn figures(dir: &std::path::Path, runs: &AutopilotRuns) -> Result<(), String
             series("wave filter", with, &|s| deg(s.rudder_angle)),
         ];
         plot::write_svg(
-            &dir.join(format!("waves-{}.svg", stem(ship))),
+            &dir.join(wave_figure(ship, *law)),
             &format!(
                 "{}, law {law}, 20° course change in waves (ψ_w ≈ 1° RMS), with and without the wave filter",
                 ship_label(ship)
@@ -736,8 +741,10 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
         let _ = writeln!(o, "\n{}: the wave filter meets the criterion with law(s) {laws}.", ship_label(ship));
     }
     law4_wave_report(o, r);
-    for ship in [Ship::Nomoto, Ship::Mariner] {
-        let _ = writeln!(o, "\n![waves, {}]({figures}/waves-{}.svg)", ship_label(ship), stem(ship));
+    for law in [2, 4] {
+        for ship in [Ship::Nomoto, Ship::Mariner] {
+            let _ = writeln!(o, "\n![waves, {}, law {law}]({figures}/{})", ship_label(ship), wave_figure(ship, law));
+        }
     }
     let _ = writeln!(o);
     let _ = writeln!(o, "## Turns at a preset rate of turn or turning radius\n");
