@@ -189,6 +189,21 @@ fn the_wave_filter_halves_rudder_activity_without_losing_the_heading() {
 }
 
 #[test]
+fn the_wave_filter_meets_the_criterion_in_every_sea_of_the_seed_study_for_pd_and_law4() {
+    let stored = stored();
+    let expected = autopilot::SEED_STUDY_LAWS.len() * autopilot::SEED_STUDY_SEEDS.count();
+    assert_eq!(stored.wave_seeds.len(), expected);
+    for (seed, row) in &stored.wave_seeds {
+        assert!(wave_row_meets(row), "seed {seed}: {row:?}");
+    }
+    // One row recomputed: the stored numbers are this code's.
+    let (seed, old) = stored.wave_seeds.iter().find(|(k, w)| *k == 3 && w.ship == Ship::Mariner && w.law == 4).unwrap();
+    let (row, _) = wave_row(Ship::Mariner, 4, *seed);
+    close(row.rudder_rate_cut, old.rudder_rate_cut, "Mariner law 4 seed 3 rudder-rate cut");
+    close(row.with.lf_heading_rmse_deg, old.with.lf_heading_rmse_deg, "Mariner law 4 seed 3 LF error");
+}
+
+#[test]
 fn turns_hold_the_preset_rate_within_five_percent_without_overshoot() {
     let stored = stored();
     assert_eq!(stored.turns.len(), TURN_CASES.len() * autopilot::LAWS.len() * autopilot::TURN_ANGLES.len());

@@ -540,7 +540,17 @@ pub struct AutopilotResults {
     /// The wave study on the NomotoShip with the ±35°, 2.3 °/s gear.
     #[serde(default)]
     pub gear_waves: Vec<GearWaveRow>,
+    /// The wave study of [`SEED_STUDY_LAWS`] over the seas of [`SEED_STUDY_SEEDS`]: (seed, row).
+    #[serde(default)]
+    pub wave_seeds: Vec<(i32, WaveRow)>,
 }
+
+/// (ship, law) of the wave study repeated over other seas: PD and law 4, both ships.
+pub const SEED_STUDY_LAWS: [(Ship, i32); 4] =
+    [(Ship::Nomoto, 2), (Ship::Nomoto, 4), (Ship::Mariner, 2), (Ship::Mariner, 4)];
+
+/// Seeds of the seas of that study (the main study's seed is one of them at `--seed 1`).
+pub const SEED_STUDY_SEEDS: std::ops::RangeInclusive<i32> = 1..=6;
 
 /// The runs the figures show.
 #[derive(Default)]
@@ -580,11 +590,15 @@ pub fn compute(seed: u64) -> (AutopilotResults, AutopilotRuns) {
         [Ship::Nomoto, Ship::Mariner].iter().flat_map(|&s| Law4Variant::ALL.map(|v| (s, v))).collect();
     let law4_waves = law4_jobs.par_iter().map(|&(s, v)| law4_wave_row(s, v, sea_seed)).collect();
     let gear_waves = GEAR_WAVE_CONTENDERS.par_iter().map(|&(l, svm)| gear_wave_row(l, svm, sea_seed)).collect();
+    let seed_jobs: Vec<(Ship, i32, i32)> =
+        SEED_STUDY_LAWS.iter().flat_map(|&(s, l)| SEED_STUDY_SEEDS.map(move |k| (s, l, k))).collect();
+    let wave_seeds = seed_jobs.par_iter().map(|&(s, l, k)| (k, wave_row(s, l, k).0)).collect();
     let results = AutopilotResults {
         waves: wave.iter().map(|(r, _)| r.clone()).collect(),
         turns: turns.iter().map(|(t, _)| t.clone()).collect(),
         law4_waves,
         gear_waves,
+        wave_seeds,
     };
     let runs = AutopilotRuns {
         waves: wave.into_iter().map(|(r, x)| (r.ship, r.law, x)).collect(),
@@ -740,6 +754,7 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
         let laws = if laws.is_empty() { "none".to_string() } else { laws.join(", ") };
         let _ = writeln!(o, "\n{}: the wave filter meets the criterion with law(s) {laws}.", ship_label(ship));
     }
+    seed_report(o, r);
     law4_wave_report(o, r);
     for law in [2, 4] {
         for ship in [Ship::Nomoto, Ship::Mariner] {
@@ -809,6 +824,54 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
         );
     }
     let _ = writeln!(o, "\n![turns]({figures}/turns.svg)\n");
+}
+
+/// The wave study over other seas: how many meet the criterion and the spread of the figures.
+fn seed_report(o: &mut String, r: &AutopilotResults) {
+    use std::fmt::Write as _;
+    if r.wave_seeds.is_empty() {
+        return;
+    }
+    let range = |xs: &[f64]| {
+        let (lo, hi) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        (lo, hi)
+    };
+    let _ = writeln!(
+        o,
+        "\nThe same study in the seas of seeds {}–{} (each seed its own sea and compass noise), PD and law 4 with \
+         their start values:\n",
+        SEED_STUDY_SEEDS.start(),
+        SEED_STUDY_SEEDS.end()
+    );
+    let _ = writeln!(
+        o,
+        "| ship | law | meets | RMS dδ/dt cut | mean \\|δ\\| cut | LF error [deg] no filter | LF error [deg] filter |"
+    );
+    let _ = writeln!(o, "|---|---|---|---|---|---|---|");
+    for (ship, law) in SEED_STUDY_LAWS {
+        let rows: Vec<&WaveRow> =
+            r.wave_seeds.iter().filter(|(_, w)| w.ship == ship && w.law == law).map(|(_, w)| w).collect();
+        let pct = |v: f64| 100.0 * v;
+        let rate = range(&rows.iter().map(|w| pct(w.rudder_rate_cut)).collect::<Vec<_>>());
+        let mean = range(&rows.iter().map(|w| pct(w.mean_rudder_cut)).collect::<Vec<_>>());
+        let lf0 = range(&rows.iter().map(|w| w.without.lf_heading_rmse_deg).collect::<Vec<_>>());
+        let lf1 = range(&rows.iter().map(|w| w.with.lf_heading_rmse_deg).collect::<Vec<_>>());
+        let _ = writeln!(
+            o,
+            "| {} | {law} | {} of {} | {:.0} to {:.0} % | {:.0} to {:.0} % | {:.2}–{:.2} | {:.2}–{:.2} |",
+            ship_label(ship),
+            rows.iter().filter(|w| wave_row_meets(w)).count(),
+            rows.len(),
+            -rate.1,
+            -rate.0,
+            -mean.1,
+            -mean.0,
+            lf0.0,
+            lf0.1,
+            lf1.0,
+            lf1.1
+        );
+    }
 }
 
 /// The law-4 wave ablation's table and what it shows.
