@@ -309,12 +309,19 @@ pub enum Law4Variant {
     NoRateBudget,
     /// Both.
     SvmOffNoRateBudget,
+    /// `law4_wave_eps1` = `law4_eps1` (3): the calm-water learning rate in the seaway too.
+    CalmLearningRate,
 }
 
 impl Law4Variant {
     /// In table order.
-    pub const ALL: [Law4Variant; 4] =
-        [Law4Variant::StartValues, Law4Variant::SvmOff, Law4Variant::NoRateBudget, Law4Variant::SvmOffNoRateBudget];
+    pub const ALL: [Law4Variant; 5] = [
+        Law4Variant::StartValues,
+        Law4Variant::SvmOff,
+        Law4Variant::NoRateBudget,
+        Law4Variant::SvmOffNoRateBudget,
+        Law4Variant::CalmLearningRate,
+    ];
 
     fn label(self) -> &'static str {
         match self {
@@ -322,6 +329,7 @@ impl Law4Variant {
             Law4Variant::SvmOff => "svm_enabled = false",
             Law4Variant::NoRateBudget => "filter_rudder_rate_limit = 20 °/s",
             Law4Variant::SvmOffNoRateBudget => "both",
+            Law4Variant::CalmLearningRate => "law4_wave_eps1 = law4_eps1 = 3",
         }
     }
 
@@ -331,6 +339,9 @@ impl Law4Variant {
         }
         if matches!(self, Law4Variant::NoRateBudget | Law4Variant::SvmOffNoRateBudget) {
             c.filter_rudder_rate_limit = 20.0 * DEG_TO_RAD;
+        }
+        if self == Law4Variant::CalmLearningRate {
+            c.law4_wave_eps1 = c.law4_eps1;
         }
     }
 }
@@ -529,7 +540,17 @@ pub struct AutopilotResults {
     /// The wave study on the NomotoShip with the ±35°, 2.3 °/s gear.
     #[serde(default)]
     pub gear_waves: Vec<GearWaveRow>,
+    /// The wave study of [`SEED_STUDY_LAWS`] over the seas of [`SEED_STUDY_SEEDS`]: (seed, row).
+    #[serde(default)]
+    pub wave_seeds: Vec<(i32, WaveRow)>,
 }
+
+/// (ship, law) of the wave study repeated over other seas: PD and law 4, both ships.
+pub const SEED_STUDY_LAWS: [(Ship, i32); 4] =
+    [(Ship::Nomoto, 2), (Ship::Nomoto, 4), (Ship::Mariner, 2), (Ship::Mariner, 4)];
+
+/// Seeds of the seas of that study (the main study's seed is one of them at `--seed 1`).
+pub const SEED_STUDY_SEEDS: std::ops::RangeInclusive<i32> = 1..=6;
 
 /// The runs the figures show.
 #[derive(Default)]
@@ -569,11 +590,15 @@ pub fn compute(seed: u64) -> (AutopilotResults, AutopilotRuns) {
         [Ship::Nomoto, Ship::Mariner].iter().flat_map(|&s| Law4Variant::ALL.map(|v| (s, v))).collect();
     let law4_waves = law4_jobs.par_iter().map(|&(s, v)| law4_wave_row(s, v, sea_seed)).collect();
     let gear_waves = GEAR_WAVE_CONTENDERS.par_iter().map(|&(l, svm)| gear_wave_row(l, svm, sea_seed)).collect();
+    let seed_jobs: Vec<(Ship, i32, i32)> =
+        SEED_STUDY_LAWS.iter().flat_map(|&(s, l)| SEED_STUDY_SEEDS.map(move |k| (s, l, k))).collect();
+    let wave_seeds = seed_jobs.par_iter().map(|&(s, l, k)| (k, wave_row(s, l, k).0)).collect();
     let results = AutopilotResults {
         waves: wave.iter().map(|(r, _)| r.clone()).collect(),
         turns: turns.iter().map(|(t, _)| t.clone()).collect(),
         law4_waves,
         gear_waves,
+        wave_seeds,
     };
     let runs = AutopilotRuns {
         waves: wave.into_iter().map(|(r, x)| (r.ship, r.law, x)).collect(),
@@ -616,6 +641,11 @@ pub fn turn_meets(t: &Turn) -> bool {
     t.worst_rate_error.is_some_and(|e| e <= 0.05) && t.overshoot_deg <= 1.0
 }
 
+/// File name of the wave study's figure of `ship` and `law` (PD's keeps the name it had).
+fn wave_figure(ship: Ship, law: i32) -> String {
+    if law == 2 { format!("waves-{}.svg", stem(ship)) } else { format!("waves-{}-law{law}.svg", stem(ship)) }
+}
+
 /// Writes the figures of these studies into `dir`.
 pub fn figures(dir: &std::path::Path, runs: &AutopilotRuns) -> Result<(), String> {
     use crate::plot::{self, Panel, Series};
@@ -625,8 +655,8 @@ pub fn figures(dir: &std::path::Path, runs: &AutopilotRuns) -> Result<(), String
         (v.iter().map(|s| s.time).collect::<Vec<_>>(), v.iter().map(|s| f(s)).collect::<Vec<_>>())
     };
     let deg = |v: f64| v / DEG_TO_RAD;
-    for ship in [Ship::Nomoto, Ship::Mariner] {
-        let Some((_, law, [without, with])) = runs.waves.iter().find(|(s, l, _)| *s == ship && *l == 2) else {
+    for (ship, figure_law) in [(Ship::Nomoto, 2), (Ship::Mariner, 2), (Ship::Nomoto, 4), (Ship::Mariner, 4)] {
+        let Some((_, law, [without, with])) = runs.waves.iter().find(|(s, l, _)| *s == ship && *l == figure_law) else {
             continue;
         };
         let series = |label: &str, x: &[AutopilotSample], f: &dyn Fn(&AutopilotSample) -> f64| {
@@ -644,7 +674,7 @@ pub fn figures(dir: &std::path::Path, runs: &AutopilotRuns) -> Result<(), String
             series("wave filter", with, &|s| deg(s.rudder_angle)),
         ];
         plot::write_svg(
-            &dir.join(format!("waves-{}.svg", stem(ship))),
+            &dir.join(wave_figure(ship, *law)),
             &format!(
                 "{}, law {law}, 20° course change in waves (ψ_w ≈ 1° RMS), with and without the wave filter",
                 ship_label(ship)
@@ -724,9 +754,12 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
         let laws = if laws.is_empty() { "none".to_string() } else { laws.join(", ") };
         let _ = writeln!(o, "\n{}: the wave filter meets the criterion with law(s) {laws}.", ship_label(ship));
     }
+    seed_report(o, r);
     law4_wave_report(o, r);
-    for ship in [Ship::Nomoto, Ship::Mariner] {
-        let _ = writeln!(o, "\n![waves, {}]({figures}/waves-{}.svg)", ship_label(ship), stem(ship));
+    for law in [2, 4] {
+        for ship in [Ship::Nomoto, Ship::Mariner] {
+            let _ = writeln!(o, "\n![waves, {}, law {law}]({figures}/{})", ship_label(ship), wave_figure(ship, law));
+        }
     }
     let _ = writeln!(o);
     let _ = writeln!(o, "## Turns at a preset rate of turn or turning radius\n");
@@ -793,6 +826,54 @@ pub fn report(o: &mut String, r: &AutopilotResults, figures: &str) {
     let _ = writeln!(o, "\n![turns]({figures}/turns.svg)\n");
 }
 
+/// The wave study over other seas: how many meet the criterion and the spread of the figures.
+fn seed_report(o: &mut String, r: &AutopilotResults) {
+    use std::fmt::Write as _;
+    if r.wave_seeds.is_empty() {
+        return;
+    }
+    let range = |xs: &[f64]| {
+        let (lo, hi) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        (lo, hi)
+    };
+    let _ = writeln!(
+        o,
+        "\nThe same study in the seas of seeds {}–{} (each seed its own sea and compass noise), PD and law 4 with \
+         their start values:\n",
+        SEED_STUDY_SEEDS.start(),
+        SEED_STUDY_SEEDS.end()
+    );
+    let _ = writeln!(
+        o,
+        "| ship | law | meets | RMS dδ/dt cut | mean \\|δ\\| cut | LF error [deg] no filter | LF error [deg] filter |"
+    );
+    let _ = writeln!(o, "|---|---|---|---|---|---|---|");
+    for (ship, law) in SEED_STUDY_LAWS {
+        let rows: Vec<&WaveRow> =
+            r.wave_seeds.iter().filter(|(_, w)| w.ship == ship && w.law == law).map(|(_, w)| w).collect();
+        let pct = |v: f64| 100.0 * v;
+        let rate = range(&rows.iter().map(|w| pct(w.rudder_rate_cut)).collect::<Vec<_>>());
+        let mean = range(&rows.iter().map(|w| pct(w.mean_rudder_cut)).collect::<Vec<_>>());
+        let lf0 = range(&rows.iter().map(|w| w.without.lf_heading_rmse_deg).collect::<Vec<_>>());
+        let lf1 = range(&rows.iter().map(|w| w.with.lf_heading_rmse_deg).collect::<Vec<_>>());
+        let _ = writeln!(
+            o,
+            "| {} | {law} | {} of {} | {:.0} to {:.0} % | {:.0} to {:.0} % | {:.2}–{:.2} | {:.2}–{:.2} |",
+            ship_label(ship),
+            rows.iter().filter(|w| wave_row_meets(w)).count(),
+            rows.len(),
+            -rate.1,
+            -rate.0,
+            -mean.1,
+            -mean.0,
+            lf0.0,
+            lf0.1,
+            lf1.0,
+            lf1.1
+        );
+    }
+}
+
 /// The law-4 wave ablation's table and what it shows.
 fn law4_wave_report(o: &mut String, r: &AutopilotResults) {
     use std::fmt::Write as _;
@@ -801,13 +882,17 @@ fn law4_wave_report(o: &mut String, r: &AutopilotResults) {
     }
     let _ = writeln!(
         o,
-        "\n### Law 4 in waves: what breaks it\n\nLaw 4 keeps its rudder inside its own command filter's rate limit R = \
-         `filter_rudder_rate_limit` (2 °/s, for the ±35°, 2.3 °/s gear). In the seaway its demand at the wave \
-         frequency alone asks for more than R, so the filter is rate-saturated nearly all the time (RMS rudder rate \
-         ≈ R above) and the low-frequency part of the command is lost: the compensating signals χ take up the \
-         deficit, the compensated errors the law and its tuning see stay small, and the heading wanders. The same \
-         study with one thing changed (LF error, RMS rudder rate, mean |δ|; without → with the wave filter; \
-         [docs/law4.md](docs/law4.md), *Law 4 in a seaway*):\n"
+        "\n### Law 4 in waves: its seaway mode\n\nWithout the wave filter law 4 keeps its rudder inside its own command \
+         filter's rate limit R = `filter_rudder_rate_limit` (2 °/s, for the ±35°, 2.3 °/s gear). In the seaway its \
+         demand at the wave frequency alone asks for more than R, so the filter is rate-saturated nearly all the time \
+         (RMS rudder rate ≈ R above) and the low-frequency part of the command is lost: the compensating signals χ \
+         take up the deficit, the compensated errors the law and its tuning see stay small, and the heading wanders. \
+         With `wave_filter_enabled` law 4 runs in its seaway mode ([docs/law4.md](docs/law4.md), *Law 4 in a \
+         seaway*): its yaw-rate command follows the analytic derivative a_d + s'(e)·(r_d − r̂) of the estimate instead \
+         of differentiating ψ̂ at ω_f, corrected at ω_o/3 and smoothed at 2ω_o; its SVM learns at \
+         `law4_wave_eps1` = 0.1 instead of 3; λ, λ1 and w are capped at their start values × 10.31 s / T (no change \
+         on the paper's ship; on the Mariner 0.016, 0.048 1/s and 0.056 1/s). The same study with one thing changed \
+         (LF error, RMS rudder rate, mean |δ|; without → with the wave filter):\n"
     );
     let _ = writeln!(
         o,
@@ -882,11 +967,16 @@ fn law4_wave_report(o: &mut String, r: &AutopilotResults) {
             let _ = writeln!(
                 o,
                 "\n{}: without the filter, law 4's LF error is {:.2}° at its start values, {:.2}° with its SVM off, \
-                 {:.2}° without its own rate budget.",
+                 {:.2}° without its own rate budget; with the filter {:.2}°, {:.2}° and {:.2}° (switching the SVM off \
+                 changes the filtered LF error by {:+.0} %).",
                 ship_label(ship),
                 a.without.lf_heading_rmse_deg,
                 b.without.lf_heading_rmse_deg,
-                c.without.lf_heading_rmse_deg
+                c.without.lf_heading_rmse_deg,
+                a.with.lf_heading_rmse_deg,
+                b.with.lf_heading_rmse_deg,
+                c.with.lf_heading_rmse_deg,
+                100.0 * (b.with.lf_heading_rmse_deg / a.with.lf_heading_rmse_deg - 1.0)
             );
         }
     }

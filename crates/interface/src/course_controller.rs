@@ -288,6 +288,9 @@ fmi2::fmu_variables! {
     LAW4_SIGMA = 104: real via gain("law4_sigma", "Law 4: kernel width σ of its dictionary, in the normalised units of [r/r_s, ṙ_c/a_s], > 0")
         .start(P.law4_sigma).positive()
         => field(m.controller.params.law4_sigma);
+    LAW4_WAVE_EPS1 = 105: real via gain("law4_wave_eps1", "Law 4: learning rate ε1 of its tuning law (C12) with the wave filter on, in place of law4_eps1")
+        .start(P.law4_wave_eps1).unit(units::PER_S).min(0.0)
+        => field(m.controller.params.law4_wave_eps1);
 }
 
 /// CourseController as an FMU: the controller, its held inputs, and the
