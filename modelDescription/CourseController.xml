@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{5de020f7-82cb-5752-b483-bc15ae0bf2c6}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{4a367342-6b36-5974-9c66-508dfc73c04e}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -336,7 +336,7 @@
     </ScalarVariable>
     <!-- index 76 -->
     <ScalarVariable name="law4_wave_eps1" valueReference="105" description="Law 4: learning rate ε1 of its tuning law (C12) with the wave filter on, in place of law4_eps1" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" min="0" start="0.1"/>
+      <Real unit="1/s" min="0" start="0.05"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

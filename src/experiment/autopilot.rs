@@ -890,7 +890,7 @@ fn law4_wave_report(o: &mut String, r: &AutopilotResults) {
          With `wave_filter_enabled` law 4 runs in its seaway mode ([docs/law4.md](docs/law4.md), *Law 4 in a \
          seaway*): its yaw-rate command follows the analytic derivative a_d + s'(e)·(r_d − r̂) of the estimate instead \
          of differentiating ψ̂ at ω_f, corrected at ω_o/3 and smoothed at 2ω_o; its SVM learns at \
-         `law4_wave_eps1` = 0.1 instead of 3; λ, λ1 and w are capped at their start values × 10.31 s / T (no change \
+         `law4_wave_eps1` = 0.05 instead of 3; λ, λ1 and w are capped at their start values × 10.31 s / T (no change \
          on the paper's ship; on the Mariner 0.016, 0.048 1/s and 0.056 1/s). The same study with one thing changed \
          (LF error, RMS rudder rate, mean |δ|; without → with the wave filter):\n"
     );

@@ -224,10 +224,12 @@ impl ControllerParams {
         law4_mu1: 2.0,
         law4_eps1: 3.0,
         law4_svm_dictionary: true,
-        // In a seaway the SVM learns at the paper's ε1 = 0.1, thirty times slower than in calm water: with
+        // In a seaway the SVM learns sixty times slower than in calm water: with
         // law4_eps1 = 3 the tuning turns what the wave filter lets through of
-        // the waves into 1.9 °/s of rudder rate on the paper's ship (docs/law4.md).
-        law4_wave_eps1: 0.1,
+        // the waves into rudder rate (1.7 °/s on the paper's ship, docs/law4.md).
+        // 0.05 keeps the tuning's gain ε1·Σφ² on ζ̄ that of the paper's
+        // ε1 = 0.1 at the paper's σ (Σφ² = 4.5 at law4_sigma = 0.6, 2.4 at 0.4356).
+        law4_wave_eps1: 0.05,
         // Off-heading alarm: 5° for 30 s. Autopilots offer limits of a few
         // degrees and a delay of tens of seconds (MSC.64(67) Annex 3 leaves
         // both to the officer of the watch); 30 s keeps the paper scenario's

@@ -204,7 +204,7 @@ pub type State = [f64; 5];
 /// only at ω_o (in about 30 s on the Mariner) while the law answers it with
 /// rudder: on the Mariner, whose damping H(r) = r + α·r³ has α = 15693 s²,
 /// up to 8° the wrong way in the first seconds, a heading error of 5° and
-/// an LF error over the wave study of 0.9–6.9° instead of 0.4–1.2° (law 4,
+/// an LF error over the wave study of 0.9–6.7° instead of 0.4–1.2° (law 4,
 /// seeds 1–6). A ship that is turning when the filter starts costs the
 /// estimate the same decay the other way.
 pub(super) fn start(p: &ControllerParams, inp: &ControllerInputs) -> State {
