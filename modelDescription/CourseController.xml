@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{4a367342-6b36-5974-9c66-508dfc73c04e}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CourseController" guid="{75d38674-aec0-574b-a0b1-6d8ae0a10857}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -331,7 +331,7 @@
       <Real min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="law4_sigma" valueReference="104" description="Law 4: kernel width σ of its dictionary, in the normalised units of [r/r_s, ṙ_c/a_s], &gt; 0" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="law4_sigma" valueReference="104" description="Law 4: kernel width σ of its SVM in place of sigma (with the dictionary in the normalised units of [r/r_s, ṙ_c/a_s]), &gt; 0" causality="parameter" variability="tunable" initial="exact">
       <Real min="0" start="0.6"/>
     </ScalarVariable>
     <!-- index 76 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CourseController" instantiationToken="{7d347afb-bcb3-5553-95ca-2eb2ddad32e6}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="CourseController" instantiationToken="{2b7f7d94-b403-5b7d-886d-cd5db4dfdc6e}" description="Ship course-keeping controller of Luo &amp; Cong (2016): SVM + L2-gain, PD, SVM + inverse dynamic compensation, and a saturation-aware SVM + L2-gain law" author="helmsman project" version="0.1.0" generationTool="helmsman fmi2 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="CourseController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -108,7 +108,7 @@
     <Float64 name="law4_lambda" valueReference="101" description="Law 4: rate λ_h of its heading stage beyond law4_knee (C1); below it, lambda" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0" start="0.3"/>
     <Float64 name="law4_knee" valueReference="102" description="Law 4: heading error up to which its heading stage keeps the rate lambda (C1)" causality="parameter" variability="tunable" initial="exact" unit="rad" displayUnit="deg" min="0" start="0.004363323129985824"/>
     <Float64 name="law4_deceleration_share" valueReference="103" description="Law 4: share of the yaw-rate filter&apos;s acceleration limit a_max its heading stage may ask for to stop a turn (C1), &gt; 0" causality="parameter" variability="tunable" initial="exact" min="0" start="0.5"/>
-    <Float64 name="law4_sigma" valueReference="104" description="Law 4: kernel width σ of its dictionary, in the normalised units of [r/r_s, ṙ_c/a_s], &gt; 0" causality="parameter" variability="tunable" initial="exact" min="0" start="0.6"/>
+    <Float64 name="law4_sigma" valueReference="104" description="Law 4: kernel width σ of its SVM in place of sigma (with the dictionary in the normalised units of [r/r_s, ṙ_c/a_s]), &gt; 0" causality="parameter" variability="tunable" initial="exact" min="0" start="0.6"/>
     <Float64 name="law4_wave_eps1" valueReference="105" description="Law 4: learning rate ε1 of its tuning law (C12) with the wave filter on, in place of law4_eps1" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0" start="0.05"/>
   </ModelVariables>
   <ModelStructure>

@@ -285,7 +285,7 @@ fmi2::fmu_variables! {
     LAW4_DECELERATION_SHARE = 103: real via gain("law4_deceleration_share", "Law 4: share of the yaw-rate filter's acceleration limit a_max its heading stage may ask for to stop a turn (C1), > 0")
         .start(P.law4_deceleration_share).positive()
         => field(m.controller.params.law4_deceleration_share);
-    LAW4_SIGMA = 104: real via gain("law4_sigma", "Law 4: kernel width σ of its dictionary, in the normalised units of [r/r_s, ṙ_c/a_s], > 0")
+    LAW4_SIGMA = 104: real via gain("law4_sigma", "Law 4: kernel width σ of its SVM in place of sigma (with the dictionary in the normalised units of [r/r_s, ṙ_c/a_s]), > 0")
         .start(P.law4_sigma).positive()
         => field(m.controller.params.law4_sigma);
     LAW4_WAVE_EPS1 = 105: real via gain("law4_wave_eps1", "Law 4: learning rate ε1 of its tuning law (C12) with the wave filter on, in place of law4_eps1")
