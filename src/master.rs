@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2::import::{Causality, Fmu, VarKind};
+use fmi2::import::{Causality, Exchange, ExchangeError, Fmu, VarKind};
 use models::{Metrics, MetricsAccumulator, Sample};
 
 use crate::isolate::{MemberFailure, Unit, UnitError};
@@ -163,41 +163,6 @@ impl Calls for ViaUnit {
     }
 }
 
-/// Straight to the importer's instance: only when every unit of the system
-/// is in process without a time limit (checked before the loop); an isolated
-/// unit would still go through [`ViaUnit`].
-struct Direct;
-
-#[cold]
-#[inline(never)]
-fn boxed(e: fmi2::import::CallError) -> Box<UnitError> {
-    Box::new(UnitError::Call(e))
-}
-
-impl Calls for Direct {
-    #[inline(always)]
-    fn get_real(u: &mut Unit, vr: &[u32], values: &mut [f64]) -> Result<(), Box<UnitError>> {
-        match u.instance_mut() {
-            Some(i) => i.get_real(vr, values).map(|_| ()).map_err(boxed),
-            None => ViaUnit::get_real(u, vr, values),
-        }
-    }
-    #[inline(always)]
-    fn set_real(u: &mut Unit, vr: &[u32], values: &[f64]) -> Result<(), Box<UnitError>> {
-        match u.instance_mut() {
-            Some(i) => i.set_real(vr, values).map(|_| ()).map_err(boxed),
-            None => ViaUnit::set_real(u, vr, values),
-        }
-    }
-    #[inline(always)]
-    fn do_step(u: &mut Unit, t: f64, h: f64) -> Result<(), Box<UnitError>> {
-        match u.instance_mut() {
-            Some(i) => i.do_step(t, h, true).map(|_| ()).map_err(boxed),
-            None => ViaUnit::do_step(u, t, h),
-        }
-    }
-}
-
 /// One batched read of several outputs of one instance into value slots.
 struct ReadBatch {
     member: usize,
@@ -276,17 +241,21 @@ impl SignalColumns {
         })
     }
 
-    /// Writes the metrics' view of a recorded row at `time` into `s` (the
-    /// other fields stay as they are: zero).
-    #[inline]
-    fn fill(&self, s: &mut Sample, time: f64, row: &[f64]) {
-        s.time = time;
-        s.heading = row[self.heading];
-        s.yaw_rate = row[self.yaw_rate];
-        s.rudder_angle = row[self.rudder_angle];
-        s.rudder_command = row[self.rudder_command];
-        s.heading_desired = row[self.heading_desired];
-        s.yaw_rate_desired = row[self.yaw_rate_desired];
+    /// The metrics' view of a recorded row at `time` (the other fields
+    /// zero). Built in registers: a sample written field by field to memory
+    /// and read back by the metrics' vector loads stalled on store forwarding.
+    #[inline(always)]
+    fn sample(&self, time: f64, row: &[f64]) -> Sample {
+        Sample {
+            time,
+            heading: row[self.heading],
+            yaw_rate: row[self.yaw_rate],
+            rudder_angle: row[self.rudder_angle],
+            rudder_command: row[self.rudder_command],
+            heading_desired: row[self.heading_desired],
+            yaw_rate_desired: row[self.yaw_rate_desired],
+            ..Sample::default()
+        }
     }
 }
 
@@ -660,7 +629,7 @@ impl System {
         // In-process instances without a time limit are called directly;
         // the results are the same bits either way (only the dispatch differs).
         let metrics = if self.members.iter().all(|m| m.instance.is_direct()) {
-            self.steps::<Direct>(&sim, n, &mut on_sample)?
+            self.steps_exchanged(&sim, n, &mut on_sample)?
         } else {
             self.steps::<ViaUnit>(&sim, n, &mut on_sample)?
         };
@@ -668,6 +637,72 @@ impl System {
             u.instance.terminate().map_err(|e| fail(format!("instance '{}'", u.name), e))?;
         }
         Ok(metrics)
+    }
+
+    /// [`System::steps`] for a system whose instances are all in process
+    /// without a time limit: the transfers and steps are resolved once per
+    /// run into an [`Exchange`], so that a communication point makes only
+    /// the FMI calls themselves (the same calls in the same order, so the
+    /// same bits as the general loop).
+    fn steps_exchanged(
+        &mut self,
+        sim: &Simulation,
+        n: usize,
+        on_sample: &mut impl FnMut(f64, &[f64]),
+    ) -> Result<Metrics> {
+        let mut names = Vec::with_capacity(self.members.len());
+        let mut instances = Vec::with_capacity(self.members.len());
+        for m in &mut self.members {
+            names.push(m.name.as_str());
+            match m.instance.instance_mut() {
+                Some(i) => instances.push(i),
+                None => bail!("instance '{}' is not in process", m.name),
+            }
+        }
+        let mut ex = Exchange::new(instances, self.values.len());
+        let batches = self.plan.iter().map(|t| match t {
+            Transfer::Read(r) => (true, r.member, &r.vrs, &r.slots),
+            Transfer::Write(w) => (false, w.member, &w.vrs, &w.slots),
+        });
+        let record = self.record.iter().map(|r| (true, r.member, &r.vrs, &r.slots));
+        for (get, member, vrs, slots) in batches.chain(record) {
+            let pushed = if get { ex.push_get(member, vrs, slots) } else { ex.push_set(member, vrs, slots) };
+            pushed.map_err(|e| fail(format!("instance '{}'", names[member]), UnitError::Call(e)))?;
+        }
+        let plan = 0..self.plan.len();
+        let record = plan.end..ex.len();
+        let failed = |e: ExchangeError, t: Option<f64>| match names.get(e.member) {
+            Some(name) => failed(name, t, Box::new(UnitError::Call(e.error))),
+            None => fail("the exchange".into(), UnitError::Call(e.error)),
+        };
+        let jacobi = sim.coupling == Coupling::Jacobi;
+        if jacobi {
+            // Settle the connections at t0 as libcosim does (one sweep per FMU).
+            for _ in 0..names.len() {
+                ex.run(plan.clone()).map_err(|e| failed(e, None))?;
+            }
+        }
+        let mut metrics = MetricsAccumulator::new(sim.step);
+        let mut row = vec![0.0; self.columns.len()];
+        for k in 0..=n {
+            let t = sim.start + k as f64 * sim.step;
+            // As in `steps`: Jacobi records what was passed on, Gauss-Seidel
+            // the settled values.
+            let exchanged =
+                if jacobi { ex.run(record.clone()).and_then(|()| ex.run(plan.clone())) } else { ex.run(0..record.end) };
+            exchanged.map_err(|e| failed(e, None))?;
+            let values = ex.values();
+            for (r, slot) in row.iter_mut().zip(&self.row_slots) {
+                *r = values[*slot];
+            }
+            metrics.push(&self.signals.sample(t, &row));
+            on_sample(t, &row);
+            if k == n {
+                break;
+            }
+            ex.step(t, sim.step).map_err(|e| failed(e, Some(t)))?;
+        }
+        Ok(metrics.finish())
     }
 
     /// The communication points t = start … stop of one run, after initialization.
@@ -687,7 +722,6 @@ impl System {
 
         let mut metrics = MetricsAccumulator::new(sim.step);
         let mut row = vec![0.0; self.columns.len()];
-        let mut sample = Sample::default();
         for k in 0..=n {
             let t = sim.start + k as f64 * sim.step;
             // Jacobi records what was passed on (outputs before this point's
@@ -702,8 +736,7 @@ impl System {
             for (r, slot) in row.iter_mut().zip(&self.row_slots) {
                 *r = self.values[*slot];
             }
-            self.signals.fill(&mut sample, t, &row);
-            metrics.push(&sample);
+            metrics.push(&self.signals.sample(t, &row));
             on_sample(t, &row);
             if k == n {
                 break;

@@ -202,3 +202,90 @@ fn a_binary_lacking_one_function_names_it() {
     });
     assert!(e.contains("fmi2DoStep") && e.contains("one-symbol-missing.fmu"), "{e}");
 }
+
+/// Two initialized NomotoShip instances of one FMI version (2 or 3).
+fn two_ships(version: u8) -> (Fmu, fmi2::import::Instance, fmi2::import::Instance) {
+    let path = match version {
+        2 => helmsman::fmus::path("NomotoShip").unwrap(),
+        _ => helmsman::fmus::path3("NomotoShip").unwrap(),
+    };
+    let fmu = Fmu::open(path).unwrap();
+    let mut a = fmu.instantiate("a", false).unwrap();
+    let mut b = fmu.instantiate("b", false).unwrap();
+    for i in [&mut a, &mut b] {
+        i.setup_experiment(None, 0.0, Some(10.0)).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+    }
+    (fmu, a, b)
+}
+
+/// An `Exchange` makes the same calls as the `Instance` wrappers: ship b
+/// steered by ship a's heading and yaw rate (read into scattered slots,
+/// written from others after the "master" scales them), for both FMI
+/// versions, to the same bits.
+#[test]
+fn an_exchange_computes_what_the_instance_calls_compute() {
+    for version in [2, 3] {
+        let (fmu, mut a, mut b) = two_ships(version);
+        let vr = |n: &str| fmu.model_description().value_reference(n).unwrap();
+        let (heading, yaw_rate, command, disturbance) =
+            (vr("heading"), vr("yaw_rate"), vr("rudder_command"), vr("yaw_disturbance"));
+        let mut by_hand = Vec::new();
+        for k in 0..300 {
+            let mut v = [0.0; 2];
+            a.get_real(&[heading, yaw_rate], &mut v).unwrap();
+            b.set_real(&[command, disturbance], &[-0.5 * v[0], 0.01 * v[1]]).unwrap();
+            let mut out = [0.0];
+            b.get_real(&[heading], &mut out).unwrap();
+            by_hand.push(out[0]);
+            a.do_step(k as f64 * 0.01, 0.01, true).unwrap();
+            b.do_step(k as f64 * 0.01, 0.01, true).unwrap();
+        }
+        let (_, mut a2, mut b2) = two_ships(version);
+        let mut ex = fmi2::import::Exchange::new(vec![&mut a2, &mut b2], 5);
+        let read = ex.push_get(0, &[heading, yaw_rate], &[3, 0]).unwrap();
+        let write = ex.push_set(1, &[command, disturbance], &[4, 1]).unwrap();
+        let out = ex.push_get(1, &[heading], &[2]).unwrap();
+        assert_eq!((read, write, out, ex.len()), (0, 1, 2, 3));
+        let mut exchanged = Vec::new();
+        for k in 0..300 {
+            ex.run(read..write).unwrap();
+            let v = ex.values_mut();
+            (v[4], v[1]) = (-0.5 * v[3], 0.01 * v[0]);
+            ex.run(write..out + 1).unwrap();
+            exchanged.push(ex.values()[2]);
+            ex.step(k as f64 * 0.01, 0.01).unwrap();
+        }
+        let bits = |xs: &[f64]| xs.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&exchanged), bits(&by_hand), "FMI {version}");
+        assert!(by_hand[299] != by_hand[0], "the ship turned");
+    }
+}
+
+/// A refused call of an exchange names the instance and carries the FMU's
+/// message; transfers that cannot be built are refused when pushed.
+#[test]
+fn exchange_errors_name_the_instance_and_the_problem() {
+    let (fmu, mut a, mut b) = two_ships(2);
+    let command = fmu.model_description().value_reference("rudder_command").unwrap();
+    let mut ex = fmi2::import::Exchange::new(vec![&mut a, &mut b], 2);
+    let e = ex.push_set(2, &[command], &[0]).unwrap_err();
+    assert!(e.to_string().contains("there is no instance 2"), "{e}");
+    let e = ex.push_set(1, &[command], &[2]).unwrap_err();
+    assert!(e.to_string().contains("slot 2 is beyond the 2 values"), "{e}");
+    let e = ex.push_get(1, &[command, command], &[0]).unwrap_err();
+    assert!(e.to_string().contains("2 value references but 1 slots"), "{e}");
+    let e = ex.push_get(1, &[command, command], &[1, 1]).unwrap_err();
+    assert!(e.to_string().contains("two values are read into one slot"), "{e}");
+    let set = ex.push_set(1, &[command], &[1]).unwrap();
+    ex.values_mut()[1] = f64::NAN;
+    let e = ex.run(set..set + 1).unwrap_err();
+    assert_eq!(e.member, 1);
+    assert_eq!(e.error.function, "fmi2SetReal");
+    assert!(e.error.messages.iter().any(|m| m.contains("finite")), "{:?}", e.error.messages);
+    let e = ex.step(0.5, 0.01).unwrap_err();
+    assert_eq!((e.member, e.error.function), (0, "fmi2DoStep"));
+    assert!(e.error.messages.iter().any(|m| m.contains("instance time")), "{:?}", e.error.messages);
+    assert!(ex.run(0..5).is_err());
+}

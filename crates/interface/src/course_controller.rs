@@ -99,7 +99,7 @@ const fn gain(name: &'static str, vr: u32, description: &'static str) -> V {
 
 fmi2::fmu_variables! {
     static VARIABLES for CourseControllerFmu, |m, v|,
-        validate(m.controller.params.validate()), on_set(m.cache = None);
+        validate(m.controller.params.validate()), on_set(m.fresh = false);
     TIME = 0: time;
     HEADING_DESIRED = 1: real via input("heading_desired", "Desired heading ψ_d", units::RAD)
         => field(m.inputs.heading_desired);
@@ -303,13 +303,21 @@ pub struct CourseControllerFmu {
     /// The off-heading alarm's timer, advanced with the controller in do_step.
     alarms: AlarmState,
     inputs: ControllerInputs,
+    /// The evaluation at `inputs`, valid while `fresh`: a plain field written
+    /// in place (an `Option` of it cost a 250-byte copy per sample).
     #[serde(skip)]
-    cache: Option<Evaluation>,
+    cache: Evaluation,
+    #[serde(skip)]
+    fresh: bool,
 }
 
 impl CourseControllerFmu {
     fn outputs(&mut self) -> &ControllerOutputs {
-        self.cache.get_or_insert_with(|| self.controller.evaluate(&self.inputs)).outputs()
+        if !self.fresh {
+            self.controller.evaluate_into(&self.inputs, &mut self.cache);
+            self.fresh = true;
+        }
+        self.cache.outputs()
     }
 
     fn indications(&mut self) -> Indications {
@@ -344,7 +352,8 @@ impl Model for CourseControllerFmu {
             controller: CourseController::new(ControllerParams::default()),
             alarms: AlarmState::default(),
             inputs: ControllerInputs::default(),
-            cache: None,
+            cache: Evaluation::default(),
+            fresh: false,
         }
     }
 
@@ -352,7 +361,7 @@ impl Model for CourseControllerFmu {
         self.controller.params.validate()?;
         self.controller = CourseController::new(self.controller.params.clone());
         self.alarms = AlarmState::default();
-        self.cache = None;
+        self.fresh = false;
         Ok(())
     }
 
@@ -366,14 +375,11 @@ impl Model for CourseControllerFmu {
     fn do_step(&mut self, _t: f64, h: f64) -> Result<(), String> {
         // The cached evaluation is of these inputs and this state: every set
         // and step drops it.
-        let stepped = match &self.cache {
-            Some(ev) => self.controller.advance(&self.inputs, ev, h),
-            None => {
-                let ev = self.controller.evaluate(&self.inputs);
-                self.controller.advance(&self.inputs, &ev, h)
-            }
-        };
-        self.cache = None;
+        if !self.fresh {
+            self.controller.evaluate_into(&self.inputs, &mut self.cache);
+        }
+        let stepped = self.controller.advance(&self.inputs, &self.cache, h);
+        self.fresh = false;
         stepped?;
         // After the controller accepted the step (and so h and the inputs).
         self.alarms.advance(&self.controller.params, &self.inputs, h);

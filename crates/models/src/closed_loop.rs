@@ -6,7 +6,7 @@
 //! sample, then step the controller, the ship (δ_c held over the step) and
 //! the reference from t_k to t_k + h.
 
-use crate::controller::{ControllerInputs, ControllerParams, CourseController};
+use crate::controller::{ControllerInputs, ControllerParams, CourseController, Evaluation};
 use crate::mariner::MarinerShip;
 use crate::math;
 use crate::nomoto::{NomotoParams, NomotoShip};
@@ -299,6 +299,7 @@ pub fn simulate_plant(
     reference.check_step(h).map_err(|e| format!("reference: {e}"))?;
 
     let mut acc = MetricsAccumulator::new(h);
+    let mut ev = Evaluation::default();
     for k in 0..=n {
         // t_k = k·h, not a running sum, so t_N is t_end to round-off.
         let t = k as f64 * h;
@@ -312,7 +313,7 @@ pub fn simulate_plant(
             rudder_angle: ship.rudder_angle(),
         };
         // One evaluation per sample serves the outputs and the step.
-        let ev = ctrl.evaluate(&inputs);
+        ctrl.evaluate_into(&inputs, &mut ev);
         let out = ev.outputs();
         let sample = Sample {
             time: t,

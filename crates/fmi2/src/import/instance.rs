@@ -205,6 +205,11 @@ impl Instance {
         })
     }
 
+    /// The logger's environment, for [`super::Exchange`], which marks it around its calls.
+    pub(crate) fn env_ptr(&self) -> NonNull<Env> {
+        self.env
+    }
+
     #[inline]
     fn env(&self) -> &Env {
         // SAFETY: `env` is live until `drop`, and only shared references exist.
@@ -218,7 +223,7 @@ impl Instance {
     }
 
     #[inline]
-    fn api(&self) -> &Api {
+    pub(crate) fn api(&self) -> &Api {
         &self.inner.api
     }
 
@@ -255,7 +260,7 @@ impl Instance {
 
     #[cold]
     #[inline(never)]
-    fn failure(&self, function: &'static str, mark: u64, status: RawStatus) -> CallError {
+    pub(crate) fn failure(&self, function: &'static str, mark: u64, status: RawStatus) -> CallError {
         let mut messages = self.env().texts_since(mark);
         // fmi3Status has no Pending (5).
         let fmi3 = self.inner.fmi_version() == 3;
@@ -535,7 +540,7 @@ impl Instance {
 
     #[cold]
     #[inline(never)]
-    fn step_cut_short(&self, mark: u64, terminate: bool, target: f64, last: f64) -> CallError {
+    pub(crate) fn step_cut_short(&self, mark: u64, terminate: bool, target: f64, last: f64) -> CallError {
         let mut messages = self.env().texts_since(mark);
         messages.push(if terminate {
             format!(

@@ -39,6 +39,7 @@
 mod archive;
 mod description;
 mod error;
+mod exchange;
 pub mod functions;
 pub mod functions3;
 mod instance;
@@ -58,6 +59,7 @@ pub use description::{
     ScalarVariable, VarKind, Variability,
 };
 pub use error::{CallError, Fmi2Ok, ImportError};
+pub use exchange::{Exchange, ExchangeError};
 pub use functions::Functions;
 pub use functions3::Functions3;
 pub use instance::{FmuState, Instance};

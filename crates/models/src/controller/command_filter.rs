@@ -142,7 +142,7 @@ pub(super) fn start(p: &ControllerParams, inp: &ControllerInputs, r_max: f64) ->
 /// The yaw-rate command r_c⁰ = r_d + s(e) of a sample and its derivative
 /// ṙ_c⁰ = a_d + s'(e)·(r_d − r), computed from the yaw rate r the law is given
 /// (the wave filter's estimate r̂ in a seaway).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(super) struct RateCommand {
     pub value: f64,
     pub derivative: f64,

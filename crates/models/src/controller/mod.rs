@@ -451,7 +451,7 @@ struct Step {
 /// One evaluation of the law at a sample: the outputs δ_c(t_k) … and what
 /// the step after the sample needs (the tuning's kernel values, errors and
 /// filter state), so that a sample is computed once for both.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
     out: ControllerOutputs,
     x: [f64; 2],
@@ -575,6 +575,15 @@ impl CourseController {
     /// pass it to [`CourseController::advance`] to step without computing
     /// the sample again.
     pub fn evaluate(&self, inp: &ControllerInputs) -> Evaluation {
+        let mut ev = Evaluation::default();
+        self.evaluate_into(inp, &mut ev);
+        ev
+    }
+
+    /// [`CourseController::evaluate`] written into `ev` in place: a loop
+    /// that keeps one evaluation per sample avoids copying it (a copy of
+    /// the freshly written fields cost a store-forwarding stall).
+    pub fn evaluate_into(&self, inp: &ControllerInputs, ev: &mut Evaluation) {
         // With the wave filter the law acts on the estimated low-frequency motion.
         let estimated;
         let inp = if self.params.wave_filter.enabled {
@@ -585,10 +594,10 @@ impl CourseController {
         };
         let law = self.params.law;
         match law {
-            Law::SvmL2 => self.evaluate_paper_law(inp, laws::svm_l2),
-            Law::Pd => self.evaluate_paper_law(inp, |p, inp, err, _| laws::pd(p, inp, err)),
-            Law::SvmIdc => self.evaluate_paper_law(inp, laws::svm_idc),
-            Law::SvmL2Filtered => self.evaluate_filtered(inp),
+            Law::SvmL2 => self.evaluate_paper_law(inp, laws::svm_l2, ev),
+            Law::Pd => self.evaluate_paper_law(inp, |p, inp, err, _| laws::pd(p, inp, err), ev),
+            Law::SvmIdc => self.evaluate_paper_law(inp, laws::svm_idc, ev),
+            Law::SvmL2Filtered => self.evaluate_filtered(inp, ev),
         }
     }
 
@@ -605,7 +614,8 @@ impl CourseController {
         &self,
         inp: &ControllerInputs,
         law: impl FnOnce(&ControllerParams, &ControllerInputs, &Errors, SvmTerms) -> Command,
-    ) -> Evaluation {
+        ev: &mut Evaluation,
+    ) {
         let p = &self.params;
         let err = self.errors(inp, |e, e_dot| e_dot + p.lambda * e);
         let Errors { e, e_dot, zeta, .. } = err;
@@ -617,23 +627,21 @@ impl CourseController {
         // Laws 1–3 keep the filter state at its start values; it is unused.
         let (filter, chi) =
             if self.started { (self.filter, self.chi) } else { command_filter::start(p, inp, f64::INFINITY) };
-        Evaluation {
-            out: self.outputs_of(&err, svm, cmd, p.v1(0.0, e, zeta, cmd.xi), cmd.delta_d, [0.0; 2], r_c0),
-            x: [e, e_dot],
-            phi2,
-            kernel_at,
-            err1: zeta,
-            filter,
-            chi,
-            r_c0: command_filter::RateCommand { value: r_c0, derivative: 0.0 },
-        }
+        self.outputs_into(&err, svm, cmd, p.v1(0.0, e, zeta, cmd.xi), cmd.delta_d, [0.0; 2], r_c0, &mut ev.out);
+        ev.x = [e, e_dot];
+        ev.phi2 = phi2;
+        ev.kernel_at = kernel_at;
+        ev.err1 = zeta;
+        ev.filter = filter;
+        ev.chi = chi;
+        ev.r_c0 = command_filter::RateCommand { value: r_c0, derivative: 0.0 };
     }
 
     /// Law 4: the yaw-rate command r_c⁰ = r_d + s(e) bounded smoothly (C1),
     /// so that a large course error asks for a turn the ship can make instead
     /// of winding up χ1; ζ = r_c − r with the filtered r_c (C3); the law
     /// (C4, C5, C9); V of (C10) with the compensated errors and w·V_e(ē) for ½e².
-    fn evaluate_filtered(&self, inp: &ControllerInputs) -> Evaluation {
+    fn evaluate_filtered(&self, inp: &ControllerInputs, ev: &mut Evaluation) {
         let p = &self.params;
         // The limits cost a cubic solve, kept off the paper laws' path.
         let lim = p.yaw_rate_command_limits();
@@ -651,22 +659,20 @@ impl CourseController {
         let law = laws::svm_l2_filtered(p, inp, &err, svm, &shape, filter, chi);
         let cmd = law.command;
         let v = p.v1(law.heading_potential, 0.0, law.zeta_bar, cmd.xi);
-        Evaluation {
-            out: self.outputs_of(&err, svm, cmd, v, filter[0], chi, filter[2]),
-            x: [e, e_dot],
-            phi2,
-            kernel_at,
-            err1: law.zeta_bar,
-            filter,
-            chi,
-            r_c0,
-        }
+        self.outputs_into(&err, svm, cmd, v, filter[0], chi, filter[2], &mut ev.out);
+        ev.x = [e, e_dot];
+        ev.phi2 = phi2;
+        ev.kernel_at = kernel_at;
+        ev.err1 = law.zeta_bar;
+        ev.filter = filter;
+        ev.chi = chi;
+        ev.r_c0 = r_c0;
     }
 
     /// The outputs of a sample: δ_c after the optional output clamp, the
     /// Lagrangian factors in use (0 under PD) and the monitoring signals.
     #[allow(clippy::too_many_arguments)]
-    fn outputs_of(
+    fn outputs_into(
         &self,
         err: &Errors,
         svm: SvmTerms,
@@ -675,13 +681,14 @@ impl CourseController {
         delta_filtered: f64,
         chi: [f64; 2],
         yaw_rate_command: f64,
-    ) -> ControllerOutputs {
+        out: &mut ControllerOutputs,
+    ) {
         let p = &self.params;
         let rudder_command =
             if p.command_limit_enabled { clamp(cmd.delta_c, -p.command_limit, p.command_limit) } else { cmd.delta_c };
         let (h1, h2) =
             if p.law == Law::Pd { ([0.0; 2], [0.0; 2]) } else { ([self.h1[0], self.h1[1]], [self.h2[0], self.h2[1]]) };
-        ControllerOutputs {
+        *out = ControllerOutputs {
             rudder_command,
             alpha1: h1[0],
             alpha2: h1[1],
@@ -698,7 +705,7 @@ impl CourseController {
             chi1: chi[0],
             chi2: chi[1],
             yaw_rate_command,
-        }
+        };
     }
 
     /// H1', H2' after forward Euler of the tuning law (33) over `ts` with the

@@ -1,0 +1,351 @@
+//! One communication step of a co-simulation over several instances, resolved
+//! once: each transfer of Real values between the instances and a value
+//! array, and the step of every instance, becomes a plain call of the FMU's
+//! function with everything but the values looked up in advance.
+//!
+//! A master that steps the same connections many thousand times pays, per
+//! call through [`Instance`], for the choice of version, the slices' length
+//! check and the result's conversion, and for its own bookkeeping around
+//! them. An [`Exchange`] makes those choices when it is built: a call is the
+//! FMU's function pointer, its component, a value-reference array and a run
+//! of the value array, and a failing status is turned into the same
+//! [`CallError`] as [`Instance`] gives (with the messages the FMU logged
+//! during the call).
+//!
+//! ```no_run
+//! use fmi2::import::{Exchange, Fmu};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let ship = Fmu::open("target/fmu/NomotoShip.fmu")?;
+//! let heading = ship.model_description().value_reference("heading")?;
+//! let command = ship.model_description().value_reference("rudder_command")?;
+//! let mut a = ship.instantiate("a", false)?;
+//! let mut b = ship.instantiate("b", false)?;
+//! for i in [&mut a, &mut b] {
+//!     i.setup_experiment(None, 0.0, Some(10.0))?;
+//!     i.enter_initialization_mode()?;
+//!     i.exit_initialization_mode()?;
+//! }
+//! // b steers with a's heading (slot 0 of the value array).
+//! let mut ex = Exchange::new(vec![&mut a, &mut b], 1);
+//! let get = ex.push_get(0, &[heading], &[0])?;
+//! let set = ex.push_set(1, &[command], &[0])?;
+//! for k in 0..1000 {
+//!     ex.run(get..set + 1).map_err(|e| e.error)?;
+//!     ex.step(k as f64 * 0.01, 0.01).map_err(|e| e.error)?;
+//! }
+//! # Ok(()) }
+//! ```
+
+use std::ops::Range;
+use std::ptr::NonNull;
+
+use super::instance::Instance;
+use super::logger::Env;
+use super::{Api, CallError};
+use crate::abi;
+use crate::abi3;
+use crate::types::{FMI2_TRUE, fmi2Component};
+
+/// A failed call of an [`Exchange`]: which instance (its index in the
+/// exchange) and what the call returned.
+#[derive(Debug)]
+pub struct ExchangeError {
+    /// The index of the instance in [`Exchange::new`]'s list.
+    pub member: usize,
+    /// The failed call, as [`Instance`] reports it.
+    pub error: CallError,
+}
+
+impl std::fmt::Display for ExchangeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "instance {}: {}", self.member, self.error)
+    }
+}
+
+impl std::error::Error for ExchangeError {}
+
+/// The function of one transfer, of the instance's version.
+#[derive(Clone, Copy)]
+enum Call {
+    Get2(abi::GetReal),
+    Set2(abi::SetReal),
+    Get3(abi3::GetFloat64),
+    Set3(abi3::SetFloat64),
+}
+
+/// Where a transfer's values sit in the value array: one run of it (passed in
+/// place), or scattered slots (gathered through a buffer of the transfer's).
+enum Slots {
+    Run(usize),
+    Scattered { slots: Box<[usize]>, buf: Box<[f64]> },
+}
+
+/// One resolved transfer.
+struct Transfer {
+    call: Call,
+    component: fmi2Component,
+    env: NonNull<Env>,
+    member: usize,
+    vrs: Box<[u32]>,
+    slots: Slots,
+}
+
+/// One resolved step.
+struct Stepper {
+    step: Step,
+    component: fmi2Component,
+    env: NonNull<Env>,
+}
+
+#[derive(Clone, Copy)]
+enum Step {
+    Fmi2(abi::DoStep),
+    Fmi3(abi3::DoStep),
+}
+
+/// The transfers and steps of a co-simulation's communication points over
+/// the instances it borrows, with the value array the transfers read and
+/// write (see the module documentation).
+pub struct Exchange<'a> {
+    instances: Vec<&'a mut Instance>,
+    transfers: Vec<Transfer>,
+    steppers: Vec<Stepper>,
+    values: Vec<f64>,
+}
+
+// SAFETY: the raw pointers are the borrowed instances' components and
+// loggers, used only through `&mut self` (so by one thread at a time), and
+// `Instance` itself is `Send`.
+unsafe impl Send for Exchange<'_> {}
+
+/// The refusal of a transfer that cannot be built.
+#[cold]
+fn bad_transfer(function: &'static str, message: String) -> CallError {
+    CallError::refused(function, message)
+}
+
+impl<'a> Exchange<'a> {
+    /// An exchange over `instances` (index = member) with a value array of
+    /// `n_values` zeros, and no transfers yet.
+    pub fn new(instances: Vec<&'a mut Instance>, n_values: usize) -> Self {
+        let steppers = instances
+            .iter()
+            .map(|i| Stepper {
+                step: match i.api() {
+                    Api::Fmi2(f) => Step::Fmi2(f.fmi2DoStep),
+                    Api::Fmi3(f) => Step::Fmi3(f.fmi3DoStep),
+                },
+                component: i.component(),
+                env: i.env_ptr(),
+            })
+            .collect();
+        Exchange { instances, transfers: Vec::new(), steppers, values: vec![0.0; n_values] }
+    }
+
+    fn push(&mut self, get: bool, member: usize, vrs: &[u32], slots: &[usize]) -> Result<usize, CallError> {
+        let function = if get { "fmi2GetReal" } else { "fmi2SetReal" };
+        let Some(inst) = self.instances.get(member) else {
+            return Err(bad_transfer(function, format!("there is no instance {member}")));
+        };
+        if vrs.len() != slots.len() {
+            return Err(bad_transfer(function, format!("{} value references but {} slots", vrs.len(), slots.len())));
+        }
+        if let Some(s) = slots.iter().find(|&&s| s >= self.values.len()) {
+            return Err(bad_transfer(function, format!("slot {s} is beyond the {} values", self.values.len())));
+        }
+        if get && (1..slots.len()).any(|i| slots[..i].contains(&slots[i])) {
+            return Err(bad_transfer(function, "two values are read into one slot".into()));
+        }
+        let call = match (inst.api(), get) {
+            (Api::Fmi2(f), true) => Call::Get2(f.fmi2GetReal),
+            (Api::Fmi2(f), false) => Call::Set2(f.fmi2SetReal),
+            (Api::Fmi3(f), true) => Call::Get3(f.fmi3GetFloat64),
+            (Api::Fmi3(f), false) => Call::Set3(f.fmi3SetFloat64),
+        };
+        let contiguous = slots.iter().enumerate().all(|(i, &s)| s == slots[0] + i);
+        let slots = match slots.first() {
+            Some(&first) if contiguous => Slots::Run(first),
+            _ => Slots::Scattered { slots: slots.into(), buf: vec![0.0; slots.len()].into() },
+        };
+        self.transfers.push(Transfer {
+            call,
+            component: inst.component(),
+            env: inst.env_ptr(),
+            member,
+            vrs: vrs.into(),
+            slots,
+        });
+        Ok(self.transfers.len() - 1)
+    }
+
+    /// Adds a read of the Real variables `vrs` of instance `member` into the
+    /// value slots `slots` (`fmi2GetReal`, `fmi3GetFloat64`); returns its index.
+    pub fn push_get(&mut self, member: usize, vrs: &[u32], slots: &[usize]) -> Result<usize, CallError> {
+        self.push(true, member, vrs, slots)
+    }
+
+    /// Adds a write of the value slots `slots` to the Real variables `vrs` of
+    /// instance `member` (`fmi2SetReal`, `fmi3SetFloat64`); returns its index.
+    pub fn push_set(&mut self, member: usize, vrs: &[u32], slots: &[usize]) -> Result<usize, CallError> {
+        self.push(false, member, vrs, slots)
+    }
+
+    /// The value array.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The value array, for a master that sets values of its own (external
+    /// inputs, gains) between transfers.
+    pub fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
+
+    /// The number of transfers pushed.
+    pub fn len(&self) -> usize {
+        self.transfers.len()
+    }
+
+    /// Whether no transfer has been pushed.
+    pub fn is_empty(&self) -> bool {
+        self.transfers.is_empty()
+    }
+
+    /// Runs the transfers `range` (indices as returned by the pushes) in
+    /// order; stops at the first failing call (status above fmi2Warning).
+    #[inline]
+    pub fn run(&mut self, range: Range<usize>) -> Result<(), ExchangeError> {
+        let Some(transfers) = self.transfers.get_mut(range) else {
+            return Err(no_such_transfers(self.transfers.len()));
+        };
+        for t in transfers {
+            // SAFETY: `env` is the logger of a borrowed, live instance.
+            let mark = unsafe { t.env.as_ref() }.mark();
+            let n = t.vrs.len();
+            let vr = t.vrs.as_ptr();
+            let component = t.component;
+            let status = match &mut t.slots {
+                Slots::Run(start) => {
+                    // In range: checked when the transfer was pushed.
+                    let run = &mut self.values[*start..*start + n];
+                    // SAFETY: a live component of the borrowed instance; `vr`
+                    // and `run` both hold `n` elements; the function pointer
+                    // is of the instance's version.
+                    unsafe { transfer(t.call, component, vr, n, run.as_mut_ptr()) }
+                }
+                Slots::Scattered { slots, buf } => {
+                    let set = matches!(t.call, Call::Set2(_) | Call::Set3(_));
+                    if set {
+                        for (b, s) in buf.iter_mut().zip(slots.iter()) {
+                            *b = self.values[*s];
+                        }
+                    }
+                    // SAFETY: as above, with the transfer's own buffer of `n` values.
+                    let status = unsafe { transfer(t.call, component, vr, n, buf.as_mut_ptr()) };
+                    if !set && !failed(status) {
+                        for (b, s) in buf.iter().zip(slots.iter()) {
+                            self.values[*s] = *b;
+                        }
+                    }
+                    status
+                }
+            };
+            if failed(status) {
+                let set = matches!(t.call, Call::Set2(_) | Call::Set3(_));
+                return Err(failed_transfer(&self.instances, t.member, set, mark, status));
+            }
+        }
+        Ok(())
+    }
+
+    /// `fmi2DoStep` (`fmi3DoStep`) from `t` over `h` on every instance, in
+    /// order; stops at the first failing one. FMI 3.0 steps are checked as
+    /// [`Instance::do_step`] checks them (no early return, no request to
+    /// terminate).
+    #[inline]
+    pub fn step(&mut self, t: f64, h: f64) -> Result<(), ExchangeError> {
+        for (member, s) in self.steppers.iter().enumerate() {
+            // SAFETY: `env` is the logger of a borrowed, live instance.
+            let mark = unsafe { s.env.as_ref() }.mark();
+            match s.step {
+                Step::Fmi2(f) => {
+                    // SAFETY: a live component of the borrowed instance; plain values.
+                    let status = unsafe { f(s.component, t, h, FMI2_TRUE) };
+                    if failed(status) {
+                        return Err(self.failed_step(member, mark, status, None));
+                    }
+                }
+                Step::Fmi3(f) => {
+                    let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, f64::NAN);
+                    // SAFETY: a live component; plain values and four valid out-parameters.
+                    let status = unsafe { f(s.component, t, h, 1, &mut event, &mut terminate, &mut early, &mut last) };
+                    if failed(status) || terminate != 0 || early != 0 {
+                        return Err(self.failed_step(member, mark, status, Some((terminate != 0, t + h, last))));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn failed_step(&self, member: usize, mark: u64, status: i32, fmi3: Option<(bool, f64, f64)>) -> ExchangeError {
+        let inst = &self.instances[member];
+        let error = match fmi3 {
+            None => inst.failure("fmi2DoStep", mark, status),
+            Some(_) if failed(status) => inst.failure("fmi3DoStep", mark, status),
+            Some((terminate, target, last)) => inst.step_cut_short(mark, terminate, target, last),
+        };
+        ExchangeError { member, error }
+    }
+}
+
+/// The error of a failed transfer, with what the instance logged during it.
+#[cold]
+#[inline(never)]
+fn failed_transfer(instances: &[&mut Instance], member: usize, set: bool, mark: u64, status: i32) -> ExchangeError {
+    let inst = &instances[member];
+    let fmi3 = inst.fmi_version() == 3;
+    let function = match (set, fmi3) {
+        (false, false) => "fmi2GetReal",
+        (true, false) => "fmi2SetReal",
+        (false, true) => "fmi3GetFloat64",
+        (true, true) => "fmi3SetFloat64",
+    };
+    ExchangeError { member, error: inst.failure(function, mark, status) }
+}
+
+#[cold]
+#[inline(never)]
+fn no_such_transfers(n: usize) -> ExchangeError {
+    ExchangeError {
+        member: usize::MAX,
+        error: CallError::refused("Exchange::run", format!("the range is beyond the {n} transfers")),
+    }
+}
+
+/// One transfer's call.
+///
+/// # Safety
+/// `component` is live and of the version of `call`; `vr` and `values` hold
+/// `n` elements.
+#[inline(always)]
+unsafe fn transfer(call: Call, component: fmi2Component, vr: *const u32, n: usize, values: *mut f64) -> i32 {
+    // SAFETY: forwarded contract (a set only reads `values`).
+    unsafe {
+        match call {
+            Call::Get2(f) => f(component, vr, n, values),
+            Call::Set2(f) => f(component, vr, n, values),
+            Call::Get3(f) => f(component, vr, n, values, n),
+            Call::Set3(f) => f(component, vr, n, values, n),
+        }
+    }
+}
+
+/// Whether a raw status is a failure: anything but fmi2OK and fmi2Warning
+/// (a value outside the enumeration, negative ones too, is one).
+#[inline(always)]
+fn failed(status: i32) -> bool {
+    status as u32 > 1
+}
