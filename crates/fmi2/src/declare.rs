@@ -125,6 +125,7 @@ macro_rules! fmu_variables {
                 Ok(())
             }
             #[allow(unused_variables, clippy::needless_return)]
+            #[inline]
             fn set_real(&mut self, vr: u32, value: f64) {
                 let $v = value;
                 let $m = self;
@@ -149,6 +150,7 @@ macro_rules! fmu_variables {
                 });)*
             }
             #[allow(unused_variables, clippy::needless_return)]
+            #[inline]
             fn get_real(&mut self, vr: u32) -> f64 {
                 let $m = self;
                 $($crate::__fmu_if_type!(real, $ty, { $crate::__fmu_getter!($c, vr, $($acc)*); });)*

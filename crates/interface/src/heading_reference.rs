@@ -24,7 +24,7 @@ const START_KNOWNS: &[u32] = &[MODE, AMPLITUDE, PERIOD, OFFSET, HEADING_START];
 
 fmi2::fmu_variables! {
     static VARIABLES for HeadingReferenceFmu, |m, v|,
-        validate(m.reference.params.validate()), on_set(m.cache = None),
+        validate(m.reference.params.validate()), on_set(m.fresh = false),
         // Parameters are fixed, so this runs before initialization only: rebuild
         // the generator so outputs read in initialization mode match them.
         on_parameter_set(m.reference = HeadingReference::new(m.reference.params.clone()));
@@ -34,13 +34,13 @@ fmi2::fmu_variables! {
         => field(m.setpoint);
     HEADING_DESIRED = 2: real("heading_desired", "Desired heading ψ_d").output().unit(units::RAD)
         .initially_depends_on(START_KNOWNS)
-        => get(m.outputs().0);
+        => get(m.output(0));
     YAW_RATE_DESIRED = 3: real("yaw_rate_desired", "Desired yaw rate r_d = ψ_d'").output().unit(units::RAD_PER_S)
         .initially_depends_on(START_KNOWNS)
-        => get(m.outputs().1);
+        => get(m.output(1));
     YAW_ACCEL_DESIRED = 4: real("yaw_accel_desired", "Desired yaw acceleration a_d = ψ_d''").output()
         .unit(units::RAD_PER_S2).initially_depends_on(START_KNOWNS)
-        => get(m.outputs().2);
+        => get(m.output(2));
     AMPLITUDE = 11: real("amplitude", "Mode 1: amplitude A of ψ_d = offset + A·sin(2πt/P)").parameter()
         .unit(units::RAD).start(P.amplitude)
         => field(m.reference.params.amplitude);
@@ -121,14 +121,22 @@ pub struct HeadingReferenceFmu {
     /// Input `speed`, handed to the reference at each step.
     speed: f64,
     time: f64,
-    /// ψ_d, r_d, a_d at `time` (recomputed after a step or set).
+    /// ψ_d, r_d, a_d at `time`, valid while `fresh` (a step or set clears it).
     #[serde(skip)]
-    cache: Option<(f64, f64, f64)>,
+    cache: [f64; 3],
+    #[serde(skip)]
+    fresh: bool,
 }
 
 impl HeadingReferenceFmu {
-    fn outputs(&mut self) -> (f64, f64, f64) {
-        *self.cache.get_or_insert_with(|| self.reference.outputs(self.time))
+    /// Output `i` of (ψ_d, r_d, a_d), computed once per communication point.
+    fn output(&mut self, i: usize) -> f64 {
+        if !self.fresh {
+            let (psi, r, a) = self.reference.outputs(self.time);
+            self.cache = [psi, r, a];
+            self.fresh = true;
+        }
+        self.cache[i]
     }
 }
 
@@ -149,7 +157,8 @@ impl Model for HeadingReferenceFmu {
             setpoint: 0.0,
             speed: 0.0,
             time: 0.0,
-            cache: None,
+            cache: [0.0; 3],
+            fresh: false,
         }
     }
 
@@ -157,7 +166,7 @@ impl Model for HeadingReferenceFmu {
         self.reference.params.validate()?;
         self.reference = HeadingReference::new(self.reference.params.clone());
         self.time = start_time;
-        self.cache = None;
+        self.fresh = false;
         Ok(())
     }
 
@@ -169,7 +178,7 @@ impl Model for HeadingReferenceFmu {
         self.reference.speed = self.speed;
         self.reference.step(t, h, self.setpoint)?;
         self.time = t + h;
-        self.cache = None;
+        self.fresh = false;
         Ok(())
     }
 

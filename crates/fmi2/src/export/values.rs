@@ -59,9 +59,11 @@ impl Scalar for fmi2Real {
     fn in_range(slot: &Slot, v: f64) -> bool {
         slot.lo <= v && v <= slot.hi
     }
+    #[inline(always)]
     fn set<M: Model>(m: &mut M, vr: u32, v: f64) {
         m.set_real(vr, v)
     }
+    #[inline(always)]
     fn get<M: Model>(m: &mut M, vr: u32) -> f64 {
         m.get_real(vr)
     }
@@ -96,9 +98,11 @@ impl Scalar for fmi2Integer {
     fn in_range(slot: &Slot, v: i32) -> bool {
         slot.lo <= v as f64 && v as f64 <= slot.hi
     }
+    #[inline(always)]
     fn set<M: Model>(m: &mut M, vr: u32, v: i32) {
         m.set_integer(vr, v)
     }
+    #[inline(always)]
     fn get<M: Model>(m: &mut M, vr: u32) -> i32 {
         m.get_integer(vr)
     }
@@ -128,9 +132,11 @@ impl Scalar for CBool {
     fn in_range(_: &Slot, _: bool) -> bool {
         true
     }
+    #[inline(always)]
     fn set<M: Model>(m: &mut M, vr: u32, v: bool) {
         m.set_boolean(vr, v)
     }
+    #[inline(always)]
     fn get<M: Model>(m: &mut M, vr: u32) -> bool {
         m.get_boolean(vr)
     }
@@ -160,9 +166,11 @@ impl Scalar for CBool3 {
     fn in_range(_: &Slot, _: bool) -> bool {
         true
     }
+    #[inline(always)]
     fn set<M: Model>(m: &mut M, vr: u32, v: bool) {
         m.set_boolean(vr, v)
     }
+    #[inline(always)]
     fn get<M: Model>(m: &mut M, vr: u32) -> bool {
         m.get_boolean(vr)
     }
