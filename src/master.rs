@@ -276,7 +276,38 @@ pub struct System {
     columns: Vec<String>,
     signals: SignalColumns,
     parameters: Vec<(Target, Value, String)>,
+    /// The order of the instances' steps (see [`step_order`]).
+    step_order: Vec<usize>,
     runs: usize,
+}
+
+/// The order in which the instances step: in the reverse order of the
+/// first read of their outputs at a communication point (instances never
+/// read first, then in their scenario order). The steps are independent, so
+/// the order changes no result; it leaves the instance whose outputs are
+/// read first to step last, so that its computation overlaps with the
+/// master's reads instead of with the other instances' steps. On the paper
+/// scenario (controller, ship, reference instead of ship, controller,
+/// reference) this made the run through the FMUs 6 % faster on the machine
+/// of BENCHMARKS.md.
+fn step_order(plan: &[Transfer], record: &[ReadBatch], members: usize) -> Vec<usize> {
+    let reads = plan
+        .iter()
+        .filter_map(|t| match t {
+            Transfer::Read(r) => Some(r.member),
+            Transfer::Write(_) => None,
+        })
+        .chain(record.iter().map(|r| r.member));
+    let mut first = vec![usize::MAX; members];
+    for (i, m) in reads.enumerate() {
+        if let Some(f) = first.get_mut(m) {
+            *f = (*f).min(i);
+        }
+    }
+    let mut order: Vec<usize> = (0..members).collect();
+    // Never read (usize::MAX) first; then the latest first read first.
+    order.sort_by_key(|&m| std::cmp::Reverse(first[m]));
+    order
 }
 
 fn base_of(kind: &VarKind) -> Option<Base> {
@@ -344,6 +375,7 @@ impl System {
             signals: SignalColumns::find(&columns)?,
             columns,
             parameters: Vec::new(),
+            step_order: Vec::new(),
             runs: 0,
         };
         for (name, value) in &scenario.parameters {
@@ -380,6 +412,7 @@ impl System {
         }
         sys.record =
             batches(&items).into_iter().map(|(member, vrs, slots)| ReadBatch::new(member, vrs, slots)).collect();
+        sys.step_order = step_order(&sys.plan, &sys.record, sys.members.len());
         Ok(sys)
     }
 
@@ -660,6 +693,7 @@ impl System {
             }
         }
         let mut ex = Exchange::new(instances, self.values.len());
+        ex.set_step_order(&self.step_order).map_err(|e| fail("the exchange".into(), UnitError::Call(e)))?;
         let batches = self.plan.iter().map(|t| match t {
             Transfer::Read(r) => (true, r.member, &r.vrs, &r.slots),
             Transfer::Write(w) => (false, w.member, &w.vrs, &w.slots),
@@ -741,12 +775,31 @@ impl System {
             if k == n {
                 break;
             }
-            for u in &mut self.members {
+            for &m in &self.step_order {
+                let u = &mut self.members[m];
                 if let Err(e) = C::do_step(&mut u.instance, t, sim.step) {
                     return Err(failed(&u.name, Some(t), e));
                 }
             }
         }
         Ok(metrics.finish())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn instances_step_in_the_reverse_order_of_their_first_read() {
+        let read = |m| Transfer::Read(ReadBatch::new(m, vec![1], vec![0]));
+        let write = |m| Transfer::Write(WriteBatch::new(m, vec![1], vec![0]));
+        // The paper scenario: reference (2) and ship (0) read, the controller
+        // (1) written, read, the ship written.
+        let plan = [read(2), read(0), write(1), read(1), write(0)];
+        assert_eq!(step_order(&plan, &[], 3), vec![1, 0, 2]);
+        // An instance never read steps first; a recorded read counts after the plan.
+        let record = [ReadBatch::new(3, vec![1], vec![0])];
+        assert_eq!(step_order(&plan[..2], &record, 5), vec![1, 4, 3, 0, 2]);
     }
 }

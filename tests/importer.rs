@@ -248,6 +248,8 @@ fn an_exchange_computes_what_the_instance_calls_compute() {
         let write = ex.push_set(1, &[command, disturbance], &[4, 1]).unwrap();
         let out = ex.push_get(1, &[heading], &[2]).unwrap();
         assert_eq!((read, write, out, ex.len()), (0, 1, 2, 3));
+        // The steps are independent: another order, the same bits.
+        ex.set_step_order(&[1, 0]).unwrap();
         let mut exchanged = Vec::new();
         for k in 0..300 {
             ex.run(read..write).unwrap();
@@ -288,4 +290,8 @@ fn exchange_errors_name_the_instance_and_the_problem() {
     assert_eq!((e.member, e.error.function), (0, "fmi2DoStep"));
     assert!(e.error.messages.iter().any(|m| m.contains("instance time")), "{:?}", e.error.messages);
     assert!(ex.run(0..5).is_err());
+    for order in [&[0, 0][..], &[0], &[0, 2], &[0, 1, 1]] {
+        let e = ex.set_step_order(order).unwrap_err();
+        assert!(e.to_string().contains("is not an order of the 2 instances"), "{e}");
+    }
 }

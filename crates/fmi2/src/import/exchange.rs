@@ -46,6 +46,36 @@ use crate::abi;
 use crate::abi3;
 use crate::types::{FMI2_TRUE, fmi2Component};
 
+/// Runs `$f(i)?` for i in 0..$n with the first eight calls written out,
+/// each with a call instruction of its own: a loop's single call
+/// instruction that goes to another FMU function on every iteration was
+/// mispredicted often enough to cost 6 % of a paper run through the FMUs,
+/// while an unrolled call always goes to the same function.
+macro_rules! unrolled {
+    ($n:expr, |$i:ident| $f:expr) => {{
+        let n = $n;
+        macro_rules! one {
+            ($k:literal) => {
+                if $k < n {
+                    let $i = $k;
+                    $f?;
+                }
+            };
+        }
+        one!(0);
+        one!(1);
+        one!(2);
+        one!(3);
+        one!(4);
+        one!(5);
+        one!(6);
+        one!(7);
+        for $i in 8..n {
+            $f?;
+        }
+    }};
+}
+
 /// A failed call of an [`Exchange`]: which instance (its index in the
 /// exchange) and what the call returned.
 #[derive(Debug)]
@@ -92,6 +122,7 @@ struct Transfer {
 
 /// One resolved step.
 struct Stepper {
+    member: usize,
     step: Step,
     component: fmi2Component,
     env: NonNull<Env>,
@@ -130,7 +161,9 @@ impl<'a> Exchange<'a> {
     pub fn new(instances: Vec<&'a mut Instance>, n_values: usize) -> Self {
         let steppers = instances
             .iter()
-            .map(|i| Stepper {
+            .enumerate()
+            .map(|(member, i)| Stepper {
+                member,
                 step: match i.api() {
                     Api::Fmi2(f) => Step::Fmi2(f.fmi2DoStep),
                     Api::Fmi3(f) => Step::Fmi3(f.fmi3DoStep),
@@ -190,6 +223,28 @@ impl<'a> Exchange<'a> {
         self.push(false, member, vrs, slots)
     }
 
+    /// The order in which [`step`](Self::step) steps the instances (a
+    /// permutation of their indices; by default their order in
+    /// [`new`](Self::new)). The instances step independently, so the order
+    /// changes no result, only how well their computations overlap.
+    pub fn set_step_order(&mut self, order: &[usize]) -> Result<(), CallError> {
+        let n = self.instances.len();
+        let mut seen = vec![false; n];
+        for &m in order {
+            match seen.get_mut(m) {
+                Some(s) if !*s => *s = true,
+                _ => break,
+            }
+        }
+        if order.len() != n || seen.contains(&false) {
+            return Err(bad_transfer("fmi2DoStep", format!("{order:?} is not an order of the {n} instances")));
+        }
+        let mut by_member: Vec<Option<Stepper>> = self.steppers.drain(..).map(Some).collect();
+        by_member.sort_by_key(|s| s.as_ref().map(|s| s.member));
+        self.steppers = order.iter().filter_map(|&m| by_member[m].take()).collect();
+        Ok(())
+    }
+
     /// The value array.
     pub fn values(&self) -> &[f64] {
         &self.values
@@ -215,73 +270,84 @@ impl<'a> Exchange<'a> {
     /// order; stops at the first failing call (status above fmi2Warning).
     #[inline]
     pub fn run(&mut self, range: Range<usize>) -> Result<(), ExchangeError> {
-        let Some(transfers) = self.transfers.get_mut(range) else {
+        if range.start > range.end || range.end > self.transfers.len() {
             return Err(no_such_transfers(self.transfers.len()));
-        };
-        for t in transfers {
-            // SAFETY: `env` is the logger of a borrowed, live instance.
-            let mark = unsafe { t.env.as_ref() }.mark();
-            let n = t.vrs.len();
-            let vr = t.vrs.as_ptr();
-            let component = t.component;
-            let status = match &mut t.slots {
-                Slots::Run(start) => {
-                    // In range: checked when the transfer was pushed.
-                    let run = &mut self.values[*start..*start + n];
-                    // SAFETY: a live component of the borrowed instance; `vr`
-                    // and `run` both hold `n` elements; the function pointer
-                    // is of the instance's version.
-                    unsafe { transfer(t.call, component, vr, n, run.as_mut_ptr()) }
-                }
-                Slots::Scattered { slots, buf } => {
-                    let set = matches!(t.call, Call::Set2(_) | Call::Set3(_));
-                    if set {
-                        for (b, s) in buf.iter_mut().zip(slots.iter()) {
-                            *b = self.values[*s];
-                        }
-                    }
-                    // SAFETY: as above, with the transfer's own buffer of `n` values.
-                    let status = unsafe { transfer(t.call, component, vr, n, buf.as_mut_ptr()) };
-                    if !set && !failed(status) {
-                        for (b, s) in buf.iter().zip(slots.iter()) {
-                            self.values[*s] = *b;
-                        }
-                    }
-                    status
-                }
-            };
-            if failed(status) {
-                let set = matches!(t.call, Call::Set2(_) | Call::Set3(_));
-                return Err(failed_transfer(&self.instances, t.member, set, mark, status));
+        }
+        let start = range.start;
+        unrolled!(range.end - start, |i| self.run_one(start + i));
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn run_one(&mut self, k: usize) -> Result<(), ExchangeError> {
+        let t = &mut self.transfers[k];
+        // SAFETY: `env` is the logger of a borrowed, live instance.
+        let mark = unsafe { t.env.as_ref() }.mark();
+        let n = t.vrs.len();
+        let vr = t.vrs.as_ptr();
+        let component = t.component;
+        let status = match &mut t.slots {
+            Slots::Run(start) => {
+                // In range: checked when the transfer was pushed.
+                let run = &mut self.values[*start..*start + n];
+                // SAFETY: a live component of the borrowed instance; `vr`
+                // and `run` both hold `n` elements; the function pointer
+                // is of the instance's version.
+                unsafe { transfer(t.call, component, vr, n, run.as_mut_ptr()) }
             }
+            Slots::Scattered { slots, buf } => {
+                let set = matches!(t.call, Call::Set2(_) | Call::Set3(_));
+                if set {
+                    for (b, s) in buf.iter_mut().zip(slots.iter()) {
+                        *b = self.values[*s];
+                    }
+                }
+                // SAFETY: as above, with the transfer's own buffer of `n` values.
+                let status = unsafe { transfer(t.call, component, vr, n, buf.as_mut_ptr()) };
+                if !set && !failed(status) {
+                    for (b, s) in buf.iter().zip(slots.iter()) {
+                        self.values[*s] = *b;
+                    }
+                }
+                status
+            }
+        };
+        if failed(status) {
+            let set = matches!(t.call, Call::Set2(_) | Call::Set3(_));
+            return Err(failed_transfer(&self.instances, t.member, set, mark, status));
         }
         Ok(())
     }
 
     /// `fmi2DoStep` (`fmi3DoStep`) from `t` over `h` on every instance, in
-    /// order; stops at the first failing one. FMI 3.0 steps are checked as
+    /// the step order; stops at the first failing one. FMI 3.0 steps are checked as
     /// [`Instance::do_step`] checks them (no early return, no request to
     /// terminate).
     #[inline]
     pub fn step(&mut self, t: f64, h: f64) -> Result<(), ExchangeError> {
-        for (member, s) in self.steppers.iter().enumerate() {
-            // SAFETY: `env` is the logger of a borrowed, live instance.
-            let mark = unsafe { s.env.as_ref() }.mark();
-            match s.step {
-                Step::Fmi2(f) => {
-                    // SAFETY: a live component of the borrowed instance; plain values.
-                    let status = unsafe { f(s.component, t, h, FMI2_TRUE) };
-                    if failed(status) {
-                        return Err(self.failed_step(member, mark, status, None));
-                    }
+        unrolled!(self.steppers.len(), |i| self.step_one(i, t, h));
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn step_one(&self, i: usize, t: f64, h: f64) -> Result<(), ExchangeError> {
+        let s = &self.steppers[i];
+        // SAFETY: `env` is the logger of a borrowed, live instance.
+        let mark = unsafe { s.env.as_ref() }.mark();
+        match s.step {
+            Step::Fmi2(f) => {
+                // SAFETY: a live component of the borrowed instance; plain values.
+                let status = unsafe { f(s.component, t, h, FMI2_TRUE) };
+                if failed(status) {
+                    return Err(self.failed_step(s.member, mark, status, None));
                 }
-                Step::Fmi3(f) => {
-                    let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, f64::NAN);
-                    // SAFETY: a live component; plain values and four valid out-parameters.
-                    let status = unsafe { f(s.component, t, h, 1, &mut event, &mut terminate, &mut early, &mut last) };
-                    if failed(status) || terminate != 0 || early != 0 {
-                        return Err(self.failed_step(member, mark, status, Some((terminate != 0, t + h, last))));
-                    }
+            }
+            Step::Fmi3(f) => {
+                let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, f64::NAN);
+                // SAFETY: a live component; plain values and four valid out-parameters.
+                let status = unsafe { f(s.component, t, h, 1, &mut event, &mut terminate, &mut early, &mut last) };
+                if failed(status) || terminate != 0 || early != 0 {
+                    return Err(self.failed_step(s.member, mark, status, Some((terminate != 0, t + h, last))));
                 }
             }
         }
