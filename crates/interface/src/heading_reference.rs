@@ -130,6 +130,7 @@ pub struct HeadingReferenceFmu {
 
 impl HeadingReferenceFmu {
     /// Output `i` of (ψ_d, r_d, a_d), computed once per communication point.
+    #[inline]
     fn output(&mut self, i: usize) -> f64 {
         if !self.fresh {
             let (psi, r, a) = self.reference.outputs(self.time);
