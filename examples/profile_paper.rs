@@ -1,4 +1,5 @@
-//! One or more runs of the paper scenario, in-process or through the FMUs,
+//! One or more runs of the paper scenario, in-process or through the FMUs
+//! (`fmi`: FMI 2.0, `fmi3`: the FMI 3.0 archives),
 //! for instruction-count profiles (BENCHMARKS.md, "Profile"):
 //!
 //! ```text
@@ -28,13 +29,14 @@ fn main() -> ExitCode {
         "inprocess" => (0..runs).try_for_each(|_| {
             models::simulate(&models::ClosedLoopScenario::paper(), |_| {}).map(|_| ()).map_err(|e| anyhow::anyhow!(e))
         }),
-        "fmi" => (|| {
+        "fmi" | "fmi3" => (|| {
             let mut cache = FmuCache::new(default_fmu_dir());
-            let mut sys = System::new(&Scenario::paper(), &mut cache, &[])?;
+            let version = if mode == "fmi3" { 3 } else { 2 };
+            let mut sys = System::new(&Scenario::paper().with_fmi_version(version)?, &mut cache, &[])?;
             (0..runs).try_for_each(|_| sys.run(&[], |_, _| {}).map(|_| ()))
         })(),
         _ => {
-            eprintln!("usage: profile_paper inprocess|fmi [RUNS]");
+            eprintln!("usage: profile_paper inprocess|fmi|fmi3 [RUNS]");
             return ExitCode::FAILURE;
         }
     };
