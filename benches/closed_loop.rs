@@ -37,7 +37,7 @@ fn paper_scenario(c: &mut Criterion) {
     g.bench_function("inprocess", |b| b.iter(|| black_box(inprocess_closed_loop().expect("in-process run"))));
     let mut cache = cache();
     let mut sys = System::new(&Scenario::paper(), &mut cache, &[]).expect("system of the paper scenario");
-    g.bench_function("fmi_rust_master", |b| b.iter(|| black_box(sys.run(&[], |_, _| {}).expect("FMI run"))));
+    g.bench_function("fmi_rust_master", |b| b.iter(|| black_box(sys.run_metrics(&[]).expect("FMI run"))));
     g.finish();
 }
 

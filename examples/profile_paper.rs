@@ -33,7 +33,7 @@ fn main() -> ExitCode {
             let mut cache = FmuCache::new(default_fmu_dir());
             let version = if mode == "fmi3" { 3 } else { 2 };
             let mut sys = System::new(&Scenario::paper().with_fmi_version(version)?, &mut cache, &[])?;
-            (0..runs).try_for_each(|_| sys.run(&[], |_, _| {}).map(|_| ()))
+            (0..runs).try_for_each(|_| sys.run_metrics(&[]).map(|_| ()))
         })(),
         _ => {
             eprintln!("usage: profile_paper inprocess|fmi|fmi3 [RUNS]");

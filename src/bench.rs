@@ -147,7 +147,7 @@ pub fn isolated_closed_loop(cache: &mut FmuCache, isolated: &[&str], budget: Dur
         f.isolate = true;
     }
     let mut sys = System::new(&scenario, cache, &[])?;
-    repeated(10, budget, || sys.run(&[], |_, _| {}).map(|_| ()))
+    repeated(10, budget, || sys.run_metrics(&[]).map(|_| ()))
 }
 
 /// Seconds per call of `f`, timed in batches of `n` calls.
@@ -305,14 +305,11 @@ pub fn run(cache: &FmuCache, tune_threads: Option<usize>, mut progress: impl FnM
     // they share the machine's load.
     let budget = Duration::from_secs(3);
     let mut in_process = || inprocess_closed_loop().map(|_| ());
-    let mut fmi2 = || sys.run(&[], |_, _| {}).map(|_| ());
+    let mut fmi2 = || sys.run_metrics(&[]).map(|_| ());
     let (inprocess, fmi, fmi3) = match fmi3_system(&mut cache)? {
         Some(mut sys3) => {
-            let [a, b, c] = interleaved(
-                20,
-                budget,
-                &mut [&mut in_process, &mut fmi2, &mut || sys3.run(&[], |_, _| {}).map(|_| ())],
-            )?;
+            let [a, b, c] =
+                interleaved(20, budget, &mut [&mut in_process, &mut fmi2, &mut || sys3.run_metrics(&[]).map(|_| ())])?;
             (a, b, Some(c))
         }
         None => {

@@ -241,8 +241,21 @@ impl SignalColumns {
         })
     }
 
-    /// The metrics' view of a recorded row at `time` (the other fields
-    /// zero). Built in registers: a sample written field by field to memory
+    /// The same signals in the array the row is copied from (`slots`: the
+    /// row's slot in it, by column).
+    fn through(&self, slots: &[usize]) -> SignalColumns {
+        SignalColumns {
+            heading: slots[self.heading],
+            yaw_rate: slots[self.yaw_rate],
+            rudder_angle: slots[self.rudder_angle],
+            rudder_command: slots[self.rudder_command],
+            heading_desired: slots[self.heading_desired],
+            yaw_rate_desired: slots[self.yaw_rate_desired],
+        }
+    }
+
+    /// The metrics' view of `row` at `time` (the other fields zero): a
+    /// recorded row, or the value array through [`SignalColumns::through`]. Built in registers: a sample written field by field to memory
     /// and read back by the metrics' vector loads stalled on store forwarding.
     #[inline(always)]
     fn sample(&self, time: f64, row: &[f64]) -> Sample {
@@ -631,7 +644,23 @@ impl System {
     /// Runs the scenario once with `overrides` applied after its parameters, and
     /// calls `on_sample(t, columns)` at every communication point (t = start …
     /// stop inclusive). The instances are reset and reused across runs.
-    pub fn run(&mut self, overrides: &[(Target, Value)], mut on_sample: impl FnMut(f64, &[f64])) -> Result<Metrics> {
+    pub fn run(&mut self, overrides: &[(Target, Value)], on_sample: impl FnMut(f64, &[f64])) -> Result<Metrics> {
+        self.run_with::<true>(overrides, on_sample)
+    }
+
+    /// [`System::run`] for the metrics alone (tuning, benchmarks): the same
+    /// calls and the same bits, without copying a row of the recorded
+    /// columns at every communication point.
+    pub fn run_metrics(&mut self, overrides: &[(Target, Value)]) -> Result<Metrics> {
+        self.run_with::<false>(overrides, |_, _| {})
+    }
+
+    /// [`System::run`]; `ROWS`: whether `on_sample` is called (with a row).
+    fn run_with<const ROWS: bool>(
+        &mut self,
+        overrides: &[(Target, Value)],
+        mut on_sample: impl FnMut(f64, &[f64]),
+    ) -> Result<Metrics> {
         let sim = self.scenario.simulation.clone();
         let n = sim.steps()?;
         if self.runs > 0 {
@@ -662,9 +691,9 @@ impl System {
         // In-process instances without a time limit are called directly;
         // the results are the same bits either way (only the dispatch differs).
         let metrics = if self.members.iter().all(|m| m.instance.is_direct()) {
-            self.steps_exchanged(&sim, n, &mut on_sample)?
+            self.steps_exchanged::<ROWS>(&sim, n, &mut on_sample)?
         } else {
-            self.steps::<ViaUnit>(&sim, n, &mut on_sample)?
+            self.steps::<ViaUnit, ROWS>(&sim, n, &mut on_sample)?
         };
         for u in &mut self.members {
             u.instance.terminate().map_err(|e| fail(format!("instance '{}'", u.name), e))?;
@@ -677,7 +706,7 @@ impl System {
     /// run into an [`Exchange`], so that a communication point makes only
     /// the FMI calls themselves (the same calls in the same order, so the
     /// same bits as the general loop).
-    fn steps_exchanged(
+    fn steps_exchanged<const ROWS: bool>(
         &mut self,
         sim: &Simulation,
         n: usize,
@@ -718,6 +747,11 @@ impl System {
         }
         let mut metrics = MetricsAccumulator::new(sim.step);
         let mut row = vec![0.0; self.columns.len()];
+        // The metrics read the exchange's values, not the row copied from
+        // them: loads of pairs of the row's freshly stored values stalled on
+        // store forwarding (≈ 4 ns a step; the copy itself, which
+        // `run_metrics` skips, ≈ 2 ns more).
+        let signals = self.signals.through(&self.row_slots);
         for k in 0..=n {
             let t = sim.start + k as f64 * sim.step;
             // As in `steps`: Jacobi records what was passed on, Gauss-Seidel
@@ -726,11 +760,13 @@ impl System {
                 if jacobi { ex.run(record.clone()).and_then(|()| ex.run(plan.clone())) } else { ex.run(0..record.end) };
             exchanged.map_err(|e| failed(e, None))?;
             let values = ex.values();
-            for (r, slot) in row.iter_mut().zip(&self.row_slots) {
-                *r = values[*slot];
+            metrics.push(&signals.sample(t, values));
+            if ROWS {
+                for (r, slot) in row.iter_mut().zip(&self.row_slots) {
+                    *r = values[*slot];
+                }
+                on_sample(t, &row);
             }
-            metrics.push(&self.signals.sample(t, &row));
-            on_sample(t, &row);
             if k == n {
                 break;
             }
@@ -740,7 +776,7 @@ impl System {
     }
 
     /// The communication points t = start … stop of one run, after initialization.
-    fn steps<C: Calls>(
+    fn steps<C: Calls, const ROWS: bool>(
         &mut self,
         sim: &Simulation,
         n: usize,
@@ -756,6 +792,7 @@ impl System {
 
         let mut metrics = MetricsAccumulator::new(sim.step);
         let mut row = vec![0.0; self.columns.len()];
+        let signals = self.signals.through(&self.row_slots);
         for k in 0..=n {
             let t = sim.start + k as f64 * sim.step;
             // Jacobi records what was passed on (outputs before this point's
@@ -767,11 +804,13 @@ impl System {
                 self.propagate::<C>()?;
                 Self::read::<C>(&mut self.members, &mut self.values, &mut self.record)?;
             }
-            for (r, slot) in row.iter_mut().zip(&self.row_slots) {
-                *r = self.values[*slot];
+            metrics.push(&signals.sample(t, &self.values));
+            if ROWS {
+                for (r, slot) in row.iter_mut().zip(&self.row_slots) {
+                    *r = self.values[*slot];
+                }
+                on_sample(t, &row);
             }
-            metrics.push(&self.signals.sample(t, &row));
-            on_sample(t, &row);
             if k == n {
                 break;
             }

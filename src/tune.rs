@@ -329,7 +329,7 @@ pub fn tune_campaign(
         // A parameter the FMU refuses, a run that diverges into a refused
         // state, a crash or a hang is a bad candidate, not a failed campaign.
         runs.fetch_add(1, Ordering::Relaxed);
-        let (f, reuse) = match sys.run(&overrides, |_, _| {}) {
+        let (f, reuse) = match sys.run_metrics(&overrides) {
             Ok(m) => (settings.fitness.of(&m, duration, settings.rudder_weight), true),
             Err(e) => {
                 let kind = FailureKind::of(&e);

@@ -32,7 +32,8 @@ fn open3(id: &str) -> Fmu {
     Fmu::open(helmsman::fmus::path3(id).unwrap()).unwrap()
 }
 
-/// Every sample of a run (time and recorded columns, as bits) and its metrics.
+/// Every sample of a run (time and recorded columns, as bits) and its
+/// metrics, which [`System::run_metrics`] must repeat.
 fn run(scenario: &Scenario, record: &[String]) -> (Vec<Vec<u64>>, models::Metrics) {
     let mut cache = FmuCache::new(helmsman::fmus::dir());
     let mut sys = System::new(scenario, &mut cache, record).unwrap();
@@ -40,6 +41,9 @@ fn run(scenario: &Scenario, record: &[String]) -> (Vec<Vec<u64>>, models::Metric
     let m = sys
         .run(&[], |t, row| rows.push(std::iter::once(t).chain(row.iter().copied()).map(f64::to_bits).collect()))
         .unwrap();
+    // The metrics alone (tune, bench): the same instances again, the same bits.
+    let alone = sys.run_metrics(&[]).unwrap();
+    assert!(format!("{alone:?}") == format!("{m:?}"), "run_metrics {alone:?} differs from run {m:?}");
     (rows, m)
 }
 
