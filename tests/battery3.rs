@@ -433,8 +433,10 @@ fn step_arguments(cx: &Ctx) {
     }
     cx.expect(Ph::Step, "fmi3DoStep at another time", ERROR, "is not the instance time", |i| i.do_step(5.0, 0.01).0);
     cx.expect(Ph::Step, "fmi3DoStep at a NaN time", ERROR, "not finite", |i| i.do_step(f64::NAN, 0.01).0);
-    for k in 0..4 {
-        cx.expect(Ph::Step, &format!("fmi3DoStep with out-pointer {k} NULL"), ERROR, "pointer is NULL", |i| {
+    let names = ["eventHandlingNeeded", "terminateSimulation", "earlyReturn", "lastSuccessfulTime"];
+    for (k, name) in names.iter().enumerate() {
+        let needle = format!("the {name} pointer is NULL");
+        cx.expect(Ph::Step, &format!("fmi3DoStep with out-pointer {k} NULL"), ERROR, &needle, |i| {
             let t = cx.now(i);
             let (mut a, mut b, mut c, mut d) = (0u8, 0u8, 0u8, 0.0);
             let p = |j, x: *mut u8| if j == k { ptr::null_mut() } else { x };

@@ -125,7 +125,9 @@ macro_rules! fmu_variables {
                 Ok(())
             }
             #[allow(unused_variables, clippy::needless_return)]
-            #[inline]
+            // Inlined into each get/set path of both versions: a call per
+            // value would cost more than the dispatch itself.
+            #[inline(always)]
             fn set_real(&mut self, vr: u32, value: f64) {
                 let $v = value;
                 let $m = self;
@@ -150,7 +152,9 @@ macro_rules! fmu_variables {
                 });)*
             }
             #[allow(unused_variables, clippy::needless_return)]
-            #[inline]
+            // Inlined into each get/set path of both versions: a call per
+            // value would cost more than the dispatch itself.
+            #[inline(always)]
             fn get_real(&mut self, vr: u32) -> f64 {
                 let $m = self;
                 $($crate::__fmu_if_type!(real, $ty, { $crate::__fmu_getter!($c, vr, $($acc)*); });)*

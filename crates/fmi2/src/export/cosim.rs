@@ -60,7 +60,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component, nvr: usize
 /// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
-        this.trace(|| format!("fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
+        this.trace(move || format!("fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
         step(this, t, h)?;
         Ok(fmi2Status::fmi2OK)
     };

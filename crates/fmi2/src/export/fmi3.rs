@@ -468,16 +468,15 @@ pub unsafe fn do_step<M: Model>(
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3StatusC {
     let body = |this: &mut Instance<M>| {
-        this.trace(|| format!("fmi3DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
-        for (p, what) in [
-            (event_handling_needed.is_null(), "eventHandlingNeeded"),
-            (terminate_simulation.is_null(), "terminateSimulation"),
-            (early_return.is_null(), "earlyReturn"),
-            (last_successful_time.is_null(), "lastSuccessfulTime"),
-        ] {
-            if p {
-                return Err(format!("the {what} pointer is NULL"));
-            }
+        this.trace(move || format!("fmi3DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
+        let nulls = [
+            event_handling_needed.is_null(),
+            terminate_simulation.is_null(),
+            early_return.is_null(),
+            last_successful_time.is_null(),
+        ];
+        if nulls.contains(&true) {
+            return Err(null_out_pointer(nulls));
         }
         super::cosim::step(this, t, h)?;
         // SAFETY: all four checked non-NULL above, writable by contract.
@@ -491,6 +490,16 @@ pub unsafe fn do_step<M: Model>(
     };
     // SAFETY: `c` is forwarded under this function's own contract.
     unsafe { call::<M>(c, "fmi3DoStep", STEP, body) as fmi3StatusC }
+}
+
+/// Which of fmi3DoStep's out-pointers is NULL (out of line: built only on a
+/// refusal, so the hot path tests four pointers and nothing more).
+#[cold]
+#[inline(never)]
+fn null_out_pointer(nulls: [bool; 4]) -> String {
+    let names = ["eventHandlingNeeded", "terminateSimulation", "earlyReturn", "lastSuccessfulTime"];
+    let what = names.iter().zip(nulls).find(|(_, null)| *null).map_or("an out", |(n, _)| *n);
+    format!("the {what} pointer is NULL")
 }
 
 /// `fmi3GetOutputDerivatives`: none (maxOutputDerivativeOrder = 0); an empty call is OK.
