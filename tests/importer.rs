@@ -295,3 +295,37 @@ fn exchange_errors_name_the_instance_and_the_problem() {
         assert!(e.to_string().contains("is not an order of the 2 instances"), "{e}");
     }
 }
+
+/// Runs of any length (the written-out counts 1–8 and the loop beyond)
+/// make exactly the transfers asked for, in order, and stop at the first
+/// that fails.
+#[test]
+fn exchange_runs_of_every_length_make_exactly_their_transfers() {
+    let (fmu, mut a, mut b) = two_ships(2);
+    let vr = |n: &str| fmu.model_description().value_reference(n).unwrap();
+    let (heading, command) = (vr("heading"), vr("rudder_command"));
+    let mut expected = [0.0];
+    a.get_real(&[heading], &mut expected).unwrap();
+    let mut ex = fmi2::import::Exchange::new(vec![&mut a, &mut b], 12);
+    for slot in 0..11 {
+        assert_eq!(ex.push_get(0, &[heading], &[slot]).unwrap(), slot);
+    }
+    for n in 0..=11 {
+        ex.values_mut().fill(-1.0);
+        ex.run(0..n).unwrap();
+        let written = ex.values().iter().take_while(|v| **v == expected[0]).count();
+        assert_eq!(written, n, "run(0..{n})");
+        assert!(ex.values()[n..].iter().all(|v| *v == -1.0), "run(0..{n}) wrote beyond");
+    }
+    // A refused set in the middle: the transfers before it ran, none after.
+    let set = ex.push_set(1, &[command], &[11]).unwrap();
+    for slot in 0..3 {
+        ex.push_get(0, &[heading], &[slot]).unwrap();
+    }
+    ex.values_mut().fill(-1.0);
+    ex.values_mut()[11] = f64::NAN;
+    let e = ex.run(7..set + 4).unwrap_err();
+    assert_eq!((e.member, e.error.function), (1, "fmi2SetReal"));
+    let v = ex.values();
+    assert!(v[..7].iter().all(|x| *x == -1.0) && v[7..11].iter().all(|x| *x == expected[0]), "{v:?}");
+}

@@ -274,7 +274,31 @@ impl<'a> Exchange<'a> {
             return Err(no_such_transfers(self.transfers.len()));
         }
         let start = range.start;
-        unrolled!(range.end - start, |i| self.run_one(start + i));
+        match range.end - start {
+            0 => Ok(()),
+            1 => self.run_n::<1>(start),
+            2 => self.run_n::<2>(start),
+            3 => self.run_n::<3>(start),
+            4 => self.run_n::<4>(start),
+            5 => self.run_n::<5>(start),
+            6 => self.run_n::<6>(start),
+            7 => self.run_n::<7>(start),
+            8 => self.run_n::<8>(start),
+            n => {
+                unrolled!(n, |i| self.run_one(start + i));
+                Ok(())
+            }
+        }
+    }
+
+    /// `N` transfers from `start`, written out: with the count known, the
+    /// calls are straight-line code, with no test of the count between them
+    /// (through the check-free FMUs of `bench/floor.sh` those tests cost
+    /// 0.03× of the in-process run; through the shipped ones, less than
+    /// the noise).
+    #[inline(always)]
+    fn run_n<const N: usize>(&mut self, start: usize) -> Result<(), ExchangeError> {
+        unrolled!(N, |i| self.run_one(start + i));
         Ok(())
     }
 
@@ -325,7 +349,22 @@ impl<'a> Exchange<'a> {
     /// terminate).
     #[inline]
     pub fn step(&mut self, t: f64, h: f64) -> Result<(), ExchangeError> {
-        unrolled!(self.steppers.len(), |i| self.step_one(i, t, h));
+        match self.steppers.len() {
+            1 => self.step_n::<1>(t, h),
+            2 => self.step_n::<2>(t, h),
+            3 => self.step_n::<3>(t, h),
+            4 => self.step_n::<4>(t, h),
+            n => {
+                unrolled!(n, |i| self.step_one(i, t, h));
+                Ok(())
+            }
+        }
+    }
+
+    /// The steps of `N` instances, written out (as [`Exchange::run`]'s transfers).
+    #[inline(always)]
+    fn step_n<const N: usize>(&self, t: f64, h: f64) -> Result<(), ExchangeError> {
+        unrolled!(N, |i| self.step_one(i, t, h));
         Ok(())
     }
 
