@@ -236,6 +236,9 @@ pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3StatusC {
 ///
 /// # Safety
 /// `c` must be NULL or a live instance of this model; arrays must hold their counts when non-NULL.
+// Inlined into the exported symbol: one call layer less on the hot path
+// (FMI 3.0 runs 1 % faster over four code layouts, FMI 2.0 unchanged).
+#[inline(always)]
 pub unsafe fn get_float64<M: Model>(
     c: fmi3Instance,
     vr: *const fmi3ValueReference,
@@ -281,6 +284,8 @@ pub unsafe fn get_boolean<M: Model>(
 ///
 /// # Safety
 /// As for [`get_float64`].
+// Inlined as `get_float64` is.
+#[inline(always)]
 pub unsafe fn set_float64<M: Model>(
     c: fmi3Instance,
     vr: *const fmi3ValueReference,
