@@ -215,58 +215,49 @@ enum Transfer {
 }
 
 /// Where the signals the metrics need sit in a recorded row, found once by
-/// column name (the `[signals]` roles of the scenario).
+/// column name (the `[signals]` roles of the scenario), in the order of
+/// [`SignalColumns::ROLES`].
 #[derive(Clone, Copy, Debug)]
-struct SignalColumns {
-    heading: usize,
-    yaw_rate: usize,
-    rudder_angle: usize,
-    rudder_command: usize,
-    heading_desired: usize,
-    yaw_rate_desired: usize,
-}
+struct SignalColumns([usize; 6]);
 
 impl SignalColumns {
+    /// The recorded columns of the metrics' signals.
+    const ROLES: [&'static str; 6] =
+        ["heading", "yaw_rate", "rudder_angle", "rudder_command", "heading_desired", "yaw_rate_desired"];
+
     fn find(columns: &[String]) -> Result<SignalColumns> {
-        let at = |name: &str| {
-            columns.iter().position(|c| c == name).ok_or_else(|| anyhow!("no recorded column '{name}' for the metrics"))
-        };
-        Ok(SignalColumns {
-            heading: at("heading")?,
-            yaw_rate: at("yaw_rate")?,
-            rudder_angle: at("rudder_angle")?,
-            rudder_command: at("rudder_command")?,
-            heading_desired: at("heading_desired")?,
-            yaw_rate_desired: at("yaw_rate_desired")?,
-        })
+        let mut at = [0; 6];
+        for (slot, name) in at.iter_mut().zip(Self::ROLES) {
+            *slot = columns
+                .iter()
+                .position(|c| c == name)
+                .ok_or_else(|| anyhow!("no recorded column '{name}' for the metrics"))?;
+        }
+        Ok(SignalColumns(at))
     }
 
     /// The same signals in the array the row is copied from (`slots`: the
     /// row's slot in it, by column).
     fn through(&self, slots: &[usize]) -> SignalColumns {
-        SignalColumns {
-            heading: slots[self.heading],
-            yaw_rate: slots[self.yaw_rate],
-            rudder_angle: slots[self.rudder_angle],
-            rudder_command: slots[self.rudder_command],
-            heading_desired: slots[self.heading_desired],
-            yaw_rate_desired: slots[self.yaw_rate_desired],
-        }
+        SignalColumns(self.0.map(|column| slots[column]))
     }
 
     /// The metrics' view of `row` at `time` (the other fields zero): a
-    /// recorded row, or the value array through [`SignalColumns::through`]. Built in registers: a sample written field by field to memory
-    /// and read back by the metrics' vector loads stalled on store forwarding.
+    /// recorded row, or the value array through [`SignalColumns::through`].
+    /// Built in registers: a sample written field by field to memory and
+    /// read back by the metrics' vector loads stalled on store forwarding.
     #[inline(always)]
     fn sample(&self, time: f64, row: &[f64]) -> Sample {
+        let [heading, yaw_rate, rudder_angle, rudder_command, heading_desired, yaw_rate_desired] =
+            self.0.map(|i| row[i]);
         Sample {
             time,
-            heading: row[self.heading],
-            yaw_rate: row[self.yaw_rate],
-            rudder_angle: row[self.rudder_angle],
-            rudder_command: row[self.rudder_command],
-            heading_desired: row[self.heading_desired],
-            yaw_rate_desired: row[self.yaw_rate_desired],
+            heading,
+            yaw_rate,
+            rudder_angle,
+            rudder_command,
+            heading_desired,
+            yaw_rate_desired,
             ..Sample::default()
         }
     }
