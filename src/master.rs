@@ -248,16 +248,17 @@ impl SignalColumns {
     /// read back by the metrics' vector loads stalled on store forwarding.
     #[inline(always)]
     fn sample(&self, time: f64, row: &[f64]) -> Sample {
-        let [heading, yaw_rate, rudder_angle, rudder_command, heading_desired, yaw_rate_desired] =
-            self.0.map(|i| row[i]);
+        // Each field loaded on its own: an array of the six values went
+        // through the stack and stalled as before (0.05× of the run).
+        let c = &self.0;
         Sample {
             time,
-            heading,
-            yaw_rate,
-            rudder_angle,
-            rudder_command,
-            heading_desired,
-            yaw_rate_desired,
+            heading: row[c[0]],
+            yaw_rate: row[c[1]],
+            rudder_angle: row[c[2]],
+            rudder_command: row[c[3]],
+            heading_desired: row[c[4]],
+            yaw_rate_desired: row[c[5]],
             ..Sample::default()
         }
     }
