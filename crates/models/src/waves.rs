@@ -270,14 +270,27 @@ impl Waves {
     /// without a copy of the whole seaway).
     #[inline]
     pub fn advanced(&self, t: f64) -> Result<WaveAdvance, String> {
-        if !t.is_finite() || t < self.time - 1e-9 * self.time.abs().max(1.0) {
-            return Err(format!("wave time {t} is not finite or lies before the current time {}", self.time));
-        }
+        self.check_target(t)?;
         if !self.params.active() {
             // No seaway and no noise: only the clock moves.
             return Ok(WaveAdvance { index: self.index, state: self.state, time: t, output: None });
         }
         self.advanced_active(t)
+    }
+
+    /// Refuses a target time that is not finite or lies before the clock.
+    #[inline]
+    fn check_target(&self, t: f64) -> Result<(), String> {
+        if !t.is_finite() || t < self.time - 1e-9 * self.time.abs().max(1.0) {
+            return Err(self.bad_target(t));
+        }
+        Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn bad_target(&self, t: f64) -> String {
+        format!("wave time {t} is not finite or lies before the current time {}", self.time)
     }
 
     /// [`advanced`](Self::advanced) with the seaway or the sensor noise on.
@@ -312,12 +325,14 @@ impl Waves {
     #[inline]
     pub fn advance_with(&mut self, t: f64, step: impl FnOnce() -> Result<(), String>) -> Result<(), String> {
         if !self.params.active() {
-            // No seaway and no noise: only the clock moves (checked first).
-            self.advanced(t)?;
+            // No seaway and no noise: only the clock moves (checked first,
+            // with no advance of the seaway built and dropped).
+            self.check_target(t)?;
             step()?;
             self.time = t;
             return Ok(());
         }
+        self.check_target(t)?;
         let next = self.advanced_active(t)?;
         step()?;
         self.commit(next);

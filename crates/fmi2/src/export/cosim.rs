@@ -73,13 +73,10 @@ pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_
 #[inline(always)]
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub(crate) fn step<M: Model>(this: &mut Instance<M>, t: f64, h: f64) -> Result<(), String> {
-    // Plain comparisons (NaN fails them all): this runs on every step.
-    if !(t.abs() <= f64::MAX
-        && h > 0.0
-        && h <= f64::MAX
-        && (t - this.time).abs() <= time_tolerance(this.time)
-        && (t + h).abs() <= f64::MAX)
-    {
+    // Plain comparisons (NaN fails them all): this runs on every step. A
+    // finite `t + h` also says that t and h are finite (an infinite or NaN
+    // one makes the sum infinite or NaN), so those are not tested apart.
+    if !(h > 0.0 && (t - this.time).abs() <= time_tolerance(this.time) && (t + h).abs() <= f64::MAX) {
         return Err(bad_step(this.time, t, h));
     }
     if this.step_checked != Some(h.to_bits()) {

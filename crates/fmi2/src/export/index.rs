@@ -20,6 +20,9 @@ pub(crate) struct Slot {
     pub(crate) fast_in: u8,
     /// The independent variable: its value is the instance time.
     pub(crate) independent: bool,
+    /// A variable the get fast path reads from the model: known, not the
+    /// independent one (one test per value).
+    pub(crate) model_read: bool,
     /// The model has a check of its own for this variable ([`Variables::has_check`]).
     pub(crate) model_check: bool,
     /// A parameter: setting it may change what `Model::check_step` answers.
@@ -37,6 +40,7 @@ impl Slot {
         settable_in: 0,
         fast_in: 0,
         independent: false,
+        model_read: false,
         model_check: true,
         parameter: false,
         lo: 0.0,
@@ -60,6 +64,7 @@ impl Slot {
             settable_in,
             fast_in: if model_check { 0 } else { settable_in },
             independent: var.causality == Causality::Independent,
+            model_read: var.causality != Causality::Independent,
             model_check,
             parameter: var.causality == Causality::Parameter,
             lo,

@@ -38,7 +38,12 @@ pub struct Instance<M: Model> {
     pub(crate) env: fmi2ComponentEnvironment,
     /// Made by `fmi3InstantiateCoSimulation`: answers the fmi3* functions only.
     pub(crate) fmi3: bool,
+    /// The log categories switched on. Change it only with
+    /// [`Instance::set_categories`], which keeps `tracing` in step.
     pub(crate) enabled: [bool; N_CATEGORIES],
+    /// Calls are being logged (category logCalls on and a logger set): one
+    /// byte for the hot paths to test.
+    pub(crate) tracing: bool,
     /// FMU states this instance handed out and has not freed: a pointer that is
     /// not in here is refused without being dereferenced.
     pub(crate) states: Vec<*mut Snapshot<M>>,
@@ -191,6 +196,7 @@ impl<M: Model> Instance<M> {
             Version::Fmi2(l) => (l, None),
             Version::Fmi3(l) => (None, l),
         };
+        let enabled = initial_categories(logging_on);
         Instance {
             tag: if fmi3 { tag3_of::<M>() } else { tag_of::<M>() },
             model: M::instantiate(),
@@ -204,7 +210,8 @@ impl<M: Model> Instance<M> {
             logger3,
             env,
             fmi3,
-            enabled: initial_categories(logging_on),
+            tracing: enabled[Category::Calls as usize] && (logger.is_some() || logger3.is_some()),
+            enabled,
             states: Vec::new(),
             index: VarIndex::new::<M>(),
             step_checked: None,

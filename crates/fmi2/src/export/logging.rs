@@ -107,11 +107,20 @@ impl<M: Model> Instance<M> {
     /// Whether calls are being logged (category logEvents/calls on, a logger set).
     #[inline(always)]
     pub(crate) fn tracing(&self) -> bool {
-        self.enabled[Category::Calls as usize] && (self.logger.is_some() || self.logger3.is_some())
+        self.tracing
     }
 
+    /// Switches the log categories (and with them whether calls are traced).
+    pub(crate) fn set_categories(&mut self, enabled: [bool; N_CATEGORIES]) {
+        self.enabled = enabled;
+        self.tracing = enabled[Category::Calls as usize] && (self.logger.is_some() || self.logger3.is_some());
+    }
+
+    #[inline(always)]
     pub(crate) fn trace(&self, message: impl FnOnce() -> String) {
-        self.log(fmi2Status::fmi2OK, Category::Calls, message);
+        if self.tracing {
+            self.log(fmi2Status::fmi2OK, Category::Calls, message);
+        }
     }
 }
 
@@ -148,7 +157,7 @@ pub unsafe fn set_debug_logging_as<M: Model>(
             // SAFETY: each entry is a NUL-terminated string by contract.
             names.push(unsafe { c_str(p, "a category")? });
         }
-        this.enabled = switch_categories(this.enabled, on, &names)?;
+        this.set_categories(switch_categories(this.enabled, on, &names)?);
         this.trace(|| format!("{function}(loggingOn={on}, {n} categories)"));
         Ok(fmi2Status::fmi2OK)
     };

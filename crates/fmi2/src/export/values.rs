@@ -324,14 +324,13 @@ unsafe fn get_fast<M: Model, S: Scalar>(
     let out = unsafe { std::slice::from_raw_parts_mut(value, nvr) };
     let table = this.index.table(S::BASE);
     for (r, o) in vrs.iter().zip(out.iter_mut()) {
-        // An unknown reference sends the whole call down the general path,
-        // which writes every value again (or refuses the call).
-        let Some(slot) = table.get(*r as usize).filter(|s| s.var.is_some()) else { return false };
-        *o = if slot.independent {
-            S::from_value(S::independent(this.time))
-        } else {
-            S::from_value(S::get(&mut this.model, *r))
-        };
+        // An unknown reference (or the independent variable) sends the whole
+        // call down the general path, which writes every value again (or
+        // refuses the call).
+        match table.get(*r as usize) {
+            Some(slot) if slot.model_read => *o = S::from_value(S::get(&mut this.model, *r)),
+            _ => return false,
+        }
     }
     true
 }

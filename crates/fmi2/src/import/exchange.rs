@@ -94,30 +94,41 @@ impl std::fmt::Display for ExchangeError {
 
 impl std::error::Error for ExchangeError {}
 
-/// The function of one transfer, of the instance's version.
+/// The function of one transfer, of the instance's version: a get, or a
+/// set held as one. The types of a version's get and set differ only in the
+/// value array's `*mut` for `*const`, which are ABI-compatible, so a transfer
+/// is one call with no choice of function.
 #[derive(Clone, Copy)]
 enum Call {
-    Get2(abi::GetReal),
-    Set2(abi::SetReal),
-    Get3(abi3::GetFloat64),
-    Set3(abi3::SetFloat64),
+    Fmi2(abi::GetReal),
+    Fmi3(abi3::GetFloat64),
 }
 
-/// Where a transfer's values sit in the value array: one run of it (passed in
-/// place), or scattered slots (gathered through a buffer of the transfer's).
-enum Slots {
-    Run(usize),
-    Scattered { slots: Box<[usize]>, buf: Box<[f64]> },
+/// How a transfer runs: its call on a run of the value array passed in
+/// place (the common case, one test), or on scattered slots through its buffer.
+#[derive(Clone, Copy)]
+enum Route {
+    Run(Call),
+    Scattered(Call),
+}
+
+/// Scattered slots of a transfer, gathered through a buffer of its own.
+struct Scatter {
+    slots: Box<[usize]>,
+    buf: Box<[f64]>,
 }
 
 /// One resolved transfer.
 struct Transfer {
-    call: Call,
+    route: Route,
     component: fmi2Component,
+    vrs: Box<[u32]>,
+    /// The first of the run of value slots passed in place (`scatter` is None).
+    start: usize,
+    scatter: Option<Box<Scatter>>,
     env: NonNull<Env>,
     member: usize,
-    vrs: Box<[u32]>,
-    slots: Slots,
+    set: bool,
 }
 
 /// One resolved step.
@@ -190,23 +201,35 @@ impl<'a> Exchange<'a> {
             return Err(bad_transfer(function, "two values are read into one slot".into()));
         }
         let call = match (inst.api(), get) {
-            (Api::Fmi2(f), true) => Call::Get2(f.fmi2GetReal),
-            (Api::Fmi2(f), false) => Call::Set2(f.fmi2SetReal),
-            (Api::Fmi3(f), true) => Call::Get3(f.fmi3GetFloat64),
-            (Api::Fmi3(f), false) => Call::Set3(f.fmi3SetFloat64),
+            (Api::Fmi2(f), true) => Call::Fmi2(f.fmi2GetReal),
+            (Api::Fmi2(f), false) => {
+                let set: abi::SetReal = f.fmi2SetReal;
+                // SAFETY: the two function types differ only in `*const f64`
+                // for `*mut f64`, which are ABI-compatible; it is called with
+                // the values of the transfer, which it only reads.
+                Call::Fmi2(unsafe { std::mem::transmute::<abi::SetReal, abi::GetReal>(set) })
+            }
+            (Api::Fmi3(f), true) => Call::Fmi3(f.fmi3GetFloat64),
+            (Api::Fmi3(f), false) => {
+                let set: abi3::SetFloat64 = f.fmi3SetFloat64;
+                // SAFETY: as for FMI 2.0 above.
+                Call::Fmi3(unsafe { std::mem::transmute::<abi3::SetFloat64, abi3::GetFloat64>(set) })
+            }
         };
         let contiguous = slots.iter().enumerate().all(|(i, &s)| s == slots[0] + i);
-        let slots = match slots.first() {
-            Some(&first) if contiguous => Slots::Run(first),
-            _ => Slots::Scattered { slots: slots.into(), buf: vec![0.0; slots.len()].into() },
+        let (start, scatter) = match slots.first() {
+            Some(&first) if contiguous => (first, None),
+            _ => (0, Some(Box::new(Scatter { slots: slots.into(), buf: vec![0.0; slots.len()].into() }))),
         };
         self.transfers.push(Transfer {
-            call,
+            route: if scatter.is_none() { Route::Run(call) } else { Route::Scattered(call) },
             component: inst.component(),
+            vrs: vrs.into(),
+            start,
+            scatter,
             env: inst.env_ptr(),
             member,
-            vrs: vrs.into(),
-            slots,
+            set: !get,
         });
         Ok(self.transfers.len() - 1)
     }
@@ -285,7 +308,8 @@ impl<'a> Exchange<'a> {
             7 => self.run_n::<7>(start),
             8 => self.run_n::<8>(start),
             n => {
-                unrolled!(n, |i| self.run_one(start + i));
+                let Exchange { instances, transfers, values, .. } = self;
+                unrolled!(n, |i| run_one(instances, &mut transfers[start + i], values));
                 Ok(())
             }
         }
@@ -298,48 +322,14 @@ impl<'a> Exchange<'a> {
     /// the noise).
     #[inline(always)]
     fn run_n<const N: usize>(&mut self, start: usize) -> Result<(), ExchangeError> {
-        unrolled!(N, |i| self.run_one(start + i));
-        Ok(())
-    }
-
-    #[inline(always)]
-    fn run_one(&mut self, k: usize) -> Result<(), ExchangeError> {
-        let t = &mut self.transfers[k];
-        // SAFETY: `env` is the logger of a borrowed, live instance.
-        let mark = unsafe { t.env.as_ref() }.mark();
-        let n = t.vrs.len();
-        let vr = t.vrs.as_ptr();
-        let component = t.component;
-        let status = match &mut t.slots {
-            Slots::Run(start) => {
-                // In range: checked when the transfer was pushed.
-                let run = &mut self.values[*start..*start + n];
-                // SAFETY: a live component of the borrowed instance; `vr`
-                // and `run` both hold `n` elements; the function pointer
-                // is of the instance's version.
-                unsafe { transfer(t.call, component, vr, n, run.as_mut_ptr()) }
-            }
-            Slots::Scattered { slots, buf } => {
-                let set = matches!(t.call, Call::Set2(_) | Call::Set3(_));
-                if set {
-                    for (b, s) in buf.iter_mut().zip(slots.iter()) {
-                        *b = self.values[*s];
-                    }
-                }
-                // SAFETY: as above, with the transfer's own buffer of `n` values.
-                let status = unsafe { transfer(t.call, component, vr, n, buf.as_mut_ptr()) };
-                if !set && !failed(status) {
-                    for (b, s) in buf.iter().zip(slots.iter()) {
-                        self.values[*s] = *b;
-                    }
-                }
-                status
-            }
+        let Exchange { instances, transfers, values, .. } = self;
+        let Some(ts) = transfers.get_mut(start..start + N) else {
+            return Err(no_such_transfers(transfers.len()));
         };
-        if failed(status) {
-            let set = matches!(t.call, Call::Set2(_) | Call::Set3(_));
-            return Err(failed_transfer(&self.instances, t.member, set, mark, status));
-        }
+        // Slices taken once: their pointers and lengths stay in registers
+        // across the calls, where the vectors' would be loaded again after each.
+        let (instances, values): (&[&mut Instance], &mut [f64]) = (instances, values);
+        unrolled!(N, |i| run_one(instances, &mut ts[i], values));
         Ok(())
     }
 
@@ -355,7 +345,7 @@ impl<'a> Exchange<'a> {
             3 => self.step_n::<3>(t, h),
             4 => self.step_n::<4>(t, h),
             n => {
-                unrolled!(n, |i| self.step_one(i, t, h));
+                unrolled!(n, |i| self.step_one(&self.steppers[i], t, h));
                 Ok(())
             }
         }
@@ -364,13 +354,13 @@ impl<'a> Exchange<'a> {
     /// The steps of `N` instances, written out (as [`Exchange::run`]'s transfers).
     #[inline(always)]
     fn step_n<const N: usize>(&self, t: f64, h: f64) -> Result<(), ExchangeError> {
-        unrolled!(N, |i| self.step_one(i, t, h));
+        let Some(steppers) = self.steppers.get(..N) else { return Ok(()) };
+        unrolled!(N, |i| self.step_one(&steppers[i], t, h));
         Ok(())
     }
 
     #[inline(always)]
-    fn step_one(&self, i: usize, t: f64, h: f64) -> Result<(), ExchangeError> {
-        let s = &self.steppers[i];
+    fn step_one(&self, s: &Stepper, t: f64, h: f64) -> Result<(), ExchangeError> {
         // SAFETY: `env` is the logger of a borrowed, live instance.
         let mark = unsafe { s.env.as_ref() }.mark();
         match s.step {
@@ -430,6 +420,51 @@ fn no_such_transfers(n: usize) -> ExchangeError {
     }
 }
 
+/// One transfer: its call, and a failing status as an error.
+#[inline(always)]
+fn run_one(instances: &[&mut Instance], t: &mut Transfer, values: &mut [f64]) -> Result<(), ExchangeError> {
+    let Route::Run(call) = t.route else { return run_scattered(instances, t, values) };
+    // SAFETY: `env` is the logger of a borrowed, live instance.
+    let mark = unsafe { t.env.as_ref() }.mark();
+    let n = t.vrs.len();
+    // SAFETY: the value array holds `n` values from `start` (checked when the
+    // transfer was pushed; the array is never resized).
+    let run = unsafe { values.as_mut_ptr().add(t.start) };
+    // SAFETY: a live component of the borrowed instance; `vrs` and `run` hold
+    // `n` elements; the function pointer is of its version.
+    let status = unsafe { transfer(call, t.component, t.vrs.as_ptr(), n, run) };
+    if failed(status) {
+        return Err(failed_transfer(instances, t.member, t.set, mark, status));
+    }
+    Ok(())
+}
+
+/// A transfer of scattered slots, through its buffer (out of the hot path of
+/// runs passed in place, the only ones the master makes).
+#[cold]
+#[inline(never)]
+fn run_scattered(instances: &[&mut Instance], t: &mut Transfer, values: &mut [f64]) -> Result<(), ExchangeError> {
+    let (Route::Scattered(call), Some(sc)) = (t.route, t.scatter.as_mut()) else { return Ok(()) };
+    // SAFETY: `env` is the logger of a borrowed, live instance.
+    let mark = unsafe { t.env.as_ref() }.mark();
+    if t.set {
+        for (b, s) in sc.buf.iter_mut().zip(sc.slots.iter()) {
+            *b = values[*s];
+        }
+    }
+    // SAFETY: as for a run, with the transfer's own buffer of `n` values.
+    let status = unsafe { transfer(call, t.component, t.vrs.as_ptr(), t.vrs.len(), sc.buf.as_mut_ptr()) };
+    if failed(status) {
+        return Err(failed_transfer(instances, t.member, t.set, mark, status));
+    }
+    if !t.set {
+        for (b, s) in sc.buf.iter().zip(sc.slots.iter()) {
+            values[*s] = *b;
+        }
+    }
+    Ok(())
+}
+
 /// One transfer's call.
 ///
 /// # Safety
@@ -440,10 +475,8 @@ unsafe fn transfer(call: Call, component: fmi2Component, vr: *const u32, n: usiz
     // SAFETY: forwarded contract (a set only reads `values`).
     unsafe {
         match call {
-            Call::Get2(f) => f(component, vr, n, values),
-            Call::Set2(f) => f(component, vr, n, values),
-            Call::Get3(f) => f(component, vr, n, values, n),
-            Call::Set3(f) => f(component, vr, n, values, n),
+            Call::Fmi2(f) => f(component, vr, n, values),
+            Call::Fmi3(f) => f(component, vr, n, values, n),
         }
     }
 }
