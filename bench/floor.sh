@@ -22,7 +22,7 @@ git archive HEAD | tar -x -C "$tree"
     echo "floor.sh: bench/checkless.patch no longer applies to the export layer; update it" >&2
     exit 1
 }
-grep -q "let _ = expected;" "$tree/crates/fmi2/src/export/instance.rs" || {
+grep -q "let stepping = true;" "$tree/crates/fmi2/src/export/instance.rs" || {
     echo "floor.sh: the patch did not take" >&2
     exit 1
 }

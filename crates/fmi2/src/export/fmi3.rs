@@ -198,7 +198,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
             return Err(format!("tolerance {tolerance} must be finite and > 0"));
         }
         set_experiment(this, start_time, stop)?;
-        this.phase = Phase::InitializationMode;
+        this.set_phase(Phase::InitializationMode);
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.

@@ -14,9 +14,10 @@ pub(crate) struct Slot {
     pub(crate) var: Option<&'static Variable>,
     /// The phases (bits) in which the variable may be set.
     pub(crate) settable_in: u8,
-    /// The phases of `settable_in` when the model has no check of its own:
-    /// the phases in which a value in range is stored at once (one test on the
-    /// fast path).
+    /// The phases of `settable_in` when the model has no check of its own
+    /// and the variable is no parameter: the phases in which a value in range
+    /// is stored at once (one test on the fast path; a parameter, whose set
+    /// drops the step check, takes the general path).
     pub(crate) fast_in: u8,
     /// The independent variable: its value is the instance time.
     pub(crate) independent: bool,
@@ -62,7 +63,7 @@ impl Slot {
         Slot {
             var: Some(var),
             settable_in,
-            fast_in: if model_check { 0 } else { settable_in },
+            fast_in: if model_check || var.causality == Causality::Parameter { 0 } else { settable_in },
             independent: var.causality == Causality::Independent,
             model_read: var.causality != Causality::Independent,
             model_check,

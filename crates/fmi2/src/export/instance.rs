@@ -10,7 +10,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use super::args::c_str;
 use super::index::VarIndex;
 use super::logging::{Category, N_CATEGORIES, initial_categories};
-use super::phase::{Phase, phase_names};
+use super::phase::{Phase, STEP, phase_names};
 use super::registry;
 use super::state::Snapshot;
 use super::uri::resource_path;
@@ -25,6 +25,10 @@ pub struct Instance<M: Model> {
     /// once freed (the memory of a freed instance stays allocated for a while,
     /// see `registry.rs`).
     pub(crate) tag: u64,
+    /// `tag ^ GATE_KEY` while the phase is StepComplete, else 0: one test
+    /// says "this model's live instance, stepping" on the hot path. Second
+    /// field; change the phase only with [`Instance::set_phase`].
+    pub(crate) gate: u64,
     pub(crate) model: M,
     pub(crate) phase: Phase,
     pub(crate) time: f64,
@@ -76,6 +80,18 @@ pub(crate) fn tag3_of<M: Model>() -> u64 {
     const { fnv1a(M::INFO.model_identifier.as_bytes()) ^ 0xf3f3_0000_0000_0002 | 1 }
 }
 
+/// Mixed into the tag for [`Instance::gate`], so that no tag is a gate.
+const GATE_KEY: u64 = 0x6a09_e667_f3bc_c908;
+
+impl<M: Model> Instance<M> {
+    /// Moves the instance to `phase`, keeping `gate` in step.
+    #[inline]
+    pub(crate) fn set_phase(&mut self, phase: Phase) {
+        self.phase = phase;
+        self.gate = if phase == Phase::StepComplete && self.tag != 0 { self.tag ^ GATE_KEY } else { 0 };
+    }
+}
+
 /// Whether a function of the C API is an FMI 3.0 one (by its name).
 #[inline(always)]
 pub(crate) const fn is_fmi3(function: &str) -> bool {
@@ -106,17 +122,24 @@ pub(crate) unsafe fn call<M: Model>(
         return fmi2Status::fmi2Error;
     }
     let inst = c as *mut Instance<M>;
+    let expected = if is_fmi3(function) { tag3_of::<M>() } else { tag_of::<M>() };
+    // The hot path: a function allowed while stepping, on this model's live
+    // instance in StepComplete, is one test of the gate in place of the
+    // tag's and the phase's.
+    // SAFETY: by the precondition `c` points to a live Instance of some model
+    // of ours; `gate` is its second field (repr(C), before the model), so
+    // reading it is sound for all, as the tag below.
+    let stepping = allowed & STEP != 0 && unsafe { (*inst).gate } == expected ^ GATE_KEY;
     // SAFETY: by the precondition `c` points to a live Instance of some model of
     // ours; `tag` is its first field (repr(C)), so reading it is sound for all.
-    let expected = if is_fmi3(function) { tag3_of::<M>() } else { tag_of::<M>() };
-    if unsafe { (*inst).tag } != expected {
+    if !stepping && unsafe { (*inst).tag } != expected {
         return fmi2Status::fmi2Error;
     }
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: the tag matched, so this is a live Instance<M> used by one
         // thread at a time (the standard forbids concurrent calls on one instance).
         let this = unsafe { &mut *inst };
-        if this.phase.bit() & allowed == 0 {
+        if !stepping && this.phase.bit() & allowed == 0 {
             return refuse_phase(this, function, allowed);
         }
         match body(this) {
@@ -144,7 +167,7 @@ fn refuse_phase<M: Model>(this: &mut Instance<M>, function: &'static str, allowe
     );
     this.log(fmi2Status::fmi2Error, Category::Error, || msg);
     if this.phase != Phase::Fatal {
-        this.phase = Phase::Error;
+        this.set_phase(Phase::Error);
     }
     fmi2Status::fmi2Error
 }
@@ -154,7 +177,7 @@ fn refuse_phase<M: Model>(this: &mut Instance<M>, function: &'static str, allowe
 #[inline(never)]
 fn refuse<M: Model>(this: &mut Instance<M>, function: &'static str, msg: String) -> fmi2Status {
     this.log(fmi2Status::fmi2Error, Category::Error, || format!("{function}: {msg}"));
-    this.phase = Phase::Error;
+    this.set_phase(Phase::Error);
     fmi2Status::fmi2Error
 }
 
@@ -171,7 +194,7 @@ fn panicked<M: Model>(
         .map(|s| s.to_string())
         .or_else(|| panic.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic".into());
-    this.phase = Phase::Fatal;
+    this.set_phase(Phase::Fatal);
     let _ = catch_unwind(AssertUnwindSafe(|| {
         this.log(fmi2Status::fmi2Fatal, Category::Fatal, || {
             format!("{function}: internal error (panic: {what}); the instance can only be freed")
@@ -199,6 +222,7 @@ impl<M: Model> Instance<M> {
         let enabled = initial_categories(logging_on);
         Instance {
             tag: if fmi3 { tag3_of::<M>() } else { tag_of::<M>() },
+            gate: 0,
             model: M::instantiate(),
             phase: Phase::Instantiated,
             time: 0.0,
@@ -366,6 +390,7 @@ pub(crate) unsafe fn free_tagged<M: Model>(c: fmi2Component, tag: u64, function:
         let this = unsafe { &mut *inst };
         this.trace(|| function.into());
         this.tag = 0;
+        this.gate = 0;
         for s in this.states.drain(..) {
             // SAFETY: every pointer in `states` came from Box::into_raw and is freed once.
             drop(unsafe { Box::from_raw(s) });

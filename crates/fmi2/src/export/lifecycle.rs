@@ -57,7 +57,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
     let body = |this: &mut Instance<M>| {
         this.trace(|| "fmi2EnterInitializationMode".into());
         this.time = this.start_time;
-        this.phase = Phase::InitializationMode;
+        this.set_phase(Phase::InitializationMode);
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
@@ -82,7 +82,7 @@ pub unsafe fn exit_initialization_mode_as<M: Model>(c: fmi2Component, function: 
         this.trace(|| function.into());
         this.model.exit_initialization(this.start_time)?;
         this.step_checked = None;
-        this.phase = Phase::StepComplete;
+        this.set_phase(Phase::StepComplete);
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
@@ -105,7 +105,7 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
 pub unsafe fn terminate_as<M: Model>(c: fmi2Component, function: &'static str) -> fmi2Status {
     let body = |this: &mut Instance<M>| {
         this.trace(|| function.into());
-        this.phase = Phase::Terminated;
+        this.set_phase(Phase::Terminated);
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
@@ -130,7 +130,7 @@ pub unsafe fn reset_as<M: Model>(c: fmi2Component, function: &'static str) -> fm
         this.trace(|| function.into());
         this.model = M::instantiate();
         this.step_checked = None;
-        this.phase = Phase::Instantiated;
+        this.set_phase(Phase::Instantiated);
         this.time = 0.0;
         this.start_time = 0.0;
         this.stop_time = None;

@@ -39,7 +39,7 @@ impl<M: Model> Instance<M> {
     pub(crate) fn restore(&mut self, s: &Snapshot<M>) {
         self.model = s.model.clone();
         self.step_checked = None;
-        self.phase = s.phase;
+        self.set_phase(s.phase);
         self.time = s.time;
         self.start_time = s.start_time;
         self.stop_time = s.stop_time;

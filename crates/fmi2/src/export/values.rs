@@ -336,8 +336,8 @@ unsafe fn get_fast<M: Model, S: Scalar>(
 }
 
 /// The common case of a set: every value a settable variable of the type in
-/// its range, with no check of the model's own, nothing to log. False
-/// (nothing changed) sends the call down the general path.
+/// its range, no parameter, with no check of the model's own, nothing to
+/// log. False (nothing changed) sends the call down the general path.
 ///
 /// # Safety
 /// As for [`get_real`].
@@ -356,20 +356,14 @@ unsafe fn set_fast<M: Model, S: Scalar>(
     let (vrs, vals) = unsafe { (std::slice::from_raw_parts(vr, nvr), std::slice::from_raw_parts(value, nvr)) };
     let table = this.index.table(S::BASE);
     let phase = this.phase.bit();
-    let mut parameters = false;
     for (r, v) in vrs.iter().zip(vals) {
         match table.get(*r as usize) {
-            Some(s) if s.fast_in & phase != 0 && S::in_range(s, v.to_value()) => {
-                parameters |= s.parameter;
-            }
+            Some(s) if s.fast_in & phase != 0 && S::in_range(s, v.to_value()) => {}
             _ => return false,
         }
     }
     for (r, v) in vrs.iter().zip(vals) {
         S::set(&mut this.model, *r, v.to_value());
-    }
-    if parameters {
-        this.step_checked = None;
     }
     true
 }
