@@ -227,6 +227,8 @@ impl Model for MarinerShipFmu {
         self.ship.check_step(h)
     }
 
+    // Inlined into the layer's step: one call frame less on every step.
+    #[inline]
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         // The seaway is taken only once the ship accepted the step: a
         // refused step changes nothing.

@@ -4,7 +4,7 @@
 
 use std::ffi::c_int;
 
-use super::instance::{Instance, call};
+use super::instance::{Instance, call, call_gated};
 use super::logging::Category;
 use super::phase::{ERROR, READABLE, STEP, TERMINATED, WRITABLE};
 use crate::model::Model;
@@ -59,13 +59,16 @@ pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component, nvr: usize
 /// # Safety
 /// `c` must be NULL or a live component of this model (the standard's precondition).
 pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
-    let body = |this: &mut Instance<M>| {
-        this.trace(move || format!("fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
+    let body = |this: &mut Instance<M>, stepping: bool| {
+        // Through the gate nothing is traced.
+        if !stepping {
+            this.trace(move || format!("fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
+        }
         step(this, t, h)?;
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi2DoStep", STEP, body) }
+    unsafe { call_gated::<M>(c, "fmi2DoStep", STEP, body) }
 }
 
 /// One communication step from `t` by `h`, with every check of `fmi2DoStep`

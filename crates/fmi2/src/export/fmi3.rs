@@ -15,7 +15,7 @@ use std::ffi::CString;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::args::{c_str, slice, slice_mut};
-use super::instance::{DOUBLE_FREE3, Instance, Version, call, free_tagged, tag3_of};
+use super::instance::{DOUBLE_FREE3, Instance, Version, call, call_gated, free_tagged, tag3_of};
 use super::lifecycle::set_experiment;
 use super::logging::Category;
 use super::phase::{ANY_BUT_FATAL, INSTANTIATED, Phase, READABLE, STEP, WRITABLE};
@@ -472,8 +472,10 @@ pub unsafe fn do_step<M: Model>(
     early_return: *mut fmi3Boolean,
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3StatusC {
-    let body = |this: &mut Instance<M>| {
-        this.trace(move || format!("fmi3DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
+    let body = |this: &mut Instance<M>, stepping: bool| {
+        if !stepping {
+            this.trace(move || format!("fmi3DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"));
+        }
         let nulls = [
             event_handling_needed.is_null(),
             terminate_simulation.is_null(),
@@ -494,7 +496,7 @@ pub unsafe fn do_step<M: Model>(
         Ok(fmi2Status::fmi2OK)
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, "fmi3DoStep", STEP, body) as fmi3StatusC }
+    unsafe { call_gated::<M>(c, "fmi3DoStep", STEP, body) as fmi3StatusC }
 }
 
 /// Which of fmi3DoStep's out-pointers is NULL (out of line: built only on a

@@ -14,39 +14,27 @@ pub(crate) struct Slot {
     pub(crate) var: Option<&'static Variable>,
     /// The phases (bits) in which the variable may be set.
     pub(crate) settable_in: u8,
-    /// The phases of `settable_in` when the model has no check of its own
-    /// and the variable is no parameter: the phases in which a value in range
-    /// is stored at once (one test on the fast path; a parameter, whose set
-    /// drops the step check, takes the general path).
-    pub(crate) fast_in: u8,
     /// The independent variable: its value is the instance time.
     pub(crate) independent: bool,
     /// A variable the get fast path reads from the model: known, not the
     /// independent one (one test per value).
     pub(crate) model_read: bool,
-    /// The model has a check of its own for this variable ([`Variables::has_check`]).
-    pub(crate) model_check: bool,
     /// A parameter: setting it may change what `Model::check_step` answers.
     pub(crate) parameter: bool,
-    /// A value passes the declared range (and finiteness) iff `lo <= v <= hi`:
-    /// the bounds are finite (±f64::MAX when open, so ±inf and NaN fail),
-    /// an exclusive minimum is moved up to the next f64.
+    /// A set while stepping stores a value at once iff `lo <= v <= hi`. For
+    /// a variable settable while stepping with no check of the model's own
+    /// and no parameter (whose set drops the step check) these are the
+    /// declared range, with finite bounds (±f64::MAX when open, so ±inf and
+    /// NaN fail) and an exclusive minimum moved up to the next f64; for any
+    /// other the range is empty (`lo > hi`), so the fast path tests one
+    /// range per value and nothing else.
     pub(crate) lo: f64,
     pub(crate) hi: f64,
 }
 
 impl Slot {
-    const NONE: Slot = Slot {
-        var: None,
-        settable_in: 0,
-        fast_in: 0,
-        independent: false,
-        model_read: false,
-        model_check: true,
-        parameter: false,
-        lo: 0.0,
-        hi: -1.0,
-    };
+    const NONE: Slot =
+        Slot { var: None, settable_in: 0, independent: false, model_read: false, parameter: false, lo: 0.0, hi: -1.0 };
 
     fn of<M: Model>(var: &'static Variable) -> Slot {
         let phases = [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete];
@@ -60,13 +48,14 @@ impl Slot {
         };
         let settable_in = phases.iter().filter(|p| settable(var, **p).is_ok()).fold(0, |m, p| m | p.bit());
         let model_check = M::has_check(var.base_type(), var.value_reference);
+        let fast =
+            settable_in & Phase::StepComplete.bit() != 0 && !model_check && var.causality != Causality::Parameter;
+        let (lo, hi) = if fast { (lo, hi) } else { (1.0, 0.0) };
         Slot {
             var: Some(var),
             settable_in,
-            fast_in: if model_check || var.causality == Causality::Parameter { 0 } else { settable_in },
             independent: var.causality == Causality::Independent,
             model_read: var.causality != Causality::Independent,
-            model_check,
             parameter: var.causality == Causality::Parameter,
             lo,
             hi,

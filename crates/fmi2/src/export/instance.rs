@@ -25,9 +25,11 @@ pub struct Instance<M: Model> {
     /// once freed (the memory of a freed instance stays allocated for a while,
     /// see `registry.rs`).
     pub(crate) tag: u64,
-    /// `tag ^ GATE_KEY` while the phase is StepComplete, else 0: one test
-    /// says "this model's live instance, stepping" on the hot path. Second
-    /// field; change the phase only with [`Instance::set_phase`].
+    /// `tag ^ GATE_KEY` while the phase is StepComplete and calls are not
+    /// traced, else 0: one test says "this model's live instance, stepping,
+    /// nothing to log" on the hot path. Second field; change the phase only
+    /// with [`Instance::set_phase`] and the categories only with
+    /// [`Instance::set_categories`], which keep it in step.
     pub(crate) gate: u64,
     pub(crate) model: M,
     pub(crate) phase: Phase,
@@ -88,7 +90,14 @@ impl<M: Model> Instance<M> {
     #[inline]
     pub(crate) fn set_phase(&mut self, phase: Phase) {
         self.phase = phase;
-        self.gate = if phase == Phase::StepComplete && self.tag != 0 { self.tag ^ GATE_KEY } else { 0 };
+        self.refresh_gate();
+    }
+
+    /// Sets `gate` from the phase, the tag and whether calls are traced.
+    #[inline]
+    pub(crate) fn refresh_gate(&mut self) {
+        let open = self.phase == Phase::StepComplete && self.tag != 0 && !self.tracing;
+        self.gate = if open { self.tag ^ GATE_KEY } else { 0 };
     }
 }
 
@@ -118,14 +127,31 @@ pub(crate) unsafe fn call<M: Model>(
     allowed: u8,
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { call_gated::<M>(c, function, allowed, |this, _| body(this)) }
+}
+
+/// [`call`], telling `body` whether the call came through the gate: the
+/// instance is then in StepComplete with no call traced, so a fast path
+/// needs to test neither.
+///
+/// # Safety
+/// As for [`call`].
+#[inline(always)]
+pub(crate) unsafe fn call_gated<M: Model>(
+    c: fmi2Component,
+    function: &'static str,
+    allowed: u8,
+    body: impl FnOnce(&mut Instance<M>, bool) -> CallResult,
+) -> fmi2Status {
     if c.is_null() {
         return fmi2Status::fmi2Error;
     }
     let inst = c as *mut Instance<M>;
     let expected = if is_fmi3(function) { tag3_of::<M>() } else { tag_of::<M>() };
     // The hot path: a function allowed while stepping, on this model's live
-    // instance in StepComplete, is one test of the gate in place of the
-    // tag's and the phase's.
+    // instance in StepComplete with nothing traced, is one test of the gate
+    // in place of the tag's, the phase's and the trace's.
     // SAFETY: by the precondition `c` points to a live Instance of some model
     // of ours; `gate` is its second field (repr(C), before the model), so
     // reading it is sound for all, as the tag below.
@@ -142,7 +168,7 @@ pub(crate) unsafe fn call<M: Model>(
         if !stepping && this.phase.bit() & allowed == 0 {
             return refuse_phase(this, function, allowed);
         }
-        match body(this) {
+        match body(this, stepping) {
             Ok(status) => status,
             Err(msg) => refuse(this, function, msg),
         }

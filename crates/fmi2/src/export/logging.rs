@@ -103,19 +103,14 @@ impl<M: Model> Instance<M> {
         unsafe { logger(self.env, self.name.as_ptr(), status, cat.as_ptr(), c"%s".as_ptr(), text.as_ptr()) };
     }
 
-    /// Logs a call with its arguments (category `logCalls`).
-    /// Whether calls are being logged (category logEvents/calls on, a logger set).
-    #[inline(always)]
-    pub(crate) fn tracing(&self) -> bool {
-        self.tracing
-    }
-
     /// Switches the log categories (and with them whether calls are traced).
     pub(crate) fn set_categories(&mut self, enabled: [bool; N_CATEGORIES]) {
         self.enabled = enabled;
         self.tracing = enabled[Category::Calls as usize] && (self.logger.is_some() || self.logger3.is_some());
+        self.refresh_gate();
     }
 
+    /// Logs a call with its arguments (category `logCalls`) when calls are traced.
     #[inline(always)]
     pub(crate) fn trace(&self, message: impl FnOnce() -> String) {
         if self.tracing {

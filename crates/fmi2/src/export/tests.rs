@@ -431,6 +431,43 @@ fn a_second_free_is_refused_without_reading_the_memory_and_logged() {
 }
 
 #[test]
+fn calls_while_stepping_are_traced_when_asked_and_untraced_calls_take_the_gate_again() {
+    // The fast paths run only through the gate, which is shut while calls
+    // are traced: every call then takes the general path and is logged.
+    let (f, twin) = (Fixture::in_phase(Phase::StepComplete), Fixture::in_phase(Phase::StepComplete));
+    let calls = |f: &Fixture| f.messages().map(|m| m.into_iter().filter(|s| s.starts_with("fmi2")).collect::<Vec<_>>());
+    let cats = [c"logCalls".as_ptr()];
+    // SAFETY: live component; one static category string.
+    assert_eq!(unsafe { set_debug_logging::<Tiny>(f.c, 1, 1, cats.as_ptr()) }, OK);
+    let mut t = 0.0;
+    for (g, traced) in [(&f, true), (&twin, false)] {
+        assert_eq!(g.set_reals(&[test_model::U], &[0.5]), OK);
+        assert_eq!(g.get(test_model::U), 0.5);
+        // SAFETY: live component; plain values.
+        assert_eq!(unsafe { do_step::<Tiny>(g.c, 0.0, 0.1, 1) }, OK);
+        if let Some(m) = calls(g).filter(|_| traced) {
+            for call in ["fmi2SetReal(2=0.5)", "fmi2GetReal(nvr=1)", "fmi2DoStep(currentCommunicationPoint=0"] {
+                assert!(m.iter().any(|s| s.starts_with(call)), "{call} not traced: {m:?}");
+            }
+        }
+        t = g.look().time;
+    }
+    assert_eq!(f.get(test_model::X).to_bits(), twin.get(test_model::X).to_bits());
+    // Switched off: nothing more is traced, and the results stay those of the twin.
+    // SAFETY: live component; no categories.
+    assert_eq!(unsafe { set_debug_logging::<Tiny>(f.c, 0, 0, ptr::null()) }, OK);
+    let before = calls(&f);
+    for g in [&f, &twin] {
+        assert_eq!(g.set_reals(&[test_model::U], &[0.25]), OK);
+        // SAFETY: live component; plain values.
+        assert_eq!(unsafe { do_step::<Tiny>(g.c, t, 0.1, 1) }, OK);
+    }
+    assert_eq!(calls(&f), before);
+    assert_eq!(f.get(test_model::X).to_bits(), twin.get(test_model::X).to_bits());
+    assert_eq!(f.look().phase, Phase::StepComplete);
+}
+
+#[test]
 fn setup_and_logging_arguments() {
     let f = Fixture::new();
     // SAFETY (this block): live component; plain values and static strings.

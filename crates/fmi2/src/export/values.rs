@@ -6,7 +6,7 @@
 
 use super::args::{slice, slice_mut};
 use super::index::{Slot, lookup, settable};
-use super::instance::{CallResult, Instance, call};
+use super::instance::{CallResult, Instance, call, call_gated};
 use super::phase::{Phase, READABLE, WRITABLE};
 use crate::model::{BaseType, Causality, Kind, Model, Variable};
 use crate::types::*;
@@ -18,12 +18,11 @@ pub(crate) trait Scalar: Copy {
     fn to_value(self) -> Self::Value;
     fn from_value(v: Self::Value) -> Self;
     fn check<M: Model>(m: &M, var: &Variable, v: Self::Value) -> Result<(), String>;
-    /// The hot path of `check`: the range test on the slot's precomputed
-    /// bounds, and the model's own check only where it has one. Refusals take
-    /// `check` for their message.
+    /// `check` with a shortcut: a value the fast path would store (see
+    /// [`Slot::lo`]) passes at once; any other takes `check`.
     #[inline(always)]
     fn check_slot<M: Model>(m: &M, slot: &Slot, v: Self::Value) -> Result<(), String> {
-        if Self::in_range(slot, v) && !slot.model_check {
+        if Self::in_range(slot, v) {
             return Ok(());
         }
         match slot.var {
@@ -31,7 +30,8 @@ pub(crate) trait Scalar: Copy {
             None => Err("no such variable".into()),
         }
     }
-    /// Whether `v` passes the declared range (and, for Real, is finite).
+    /// Whether a set while stepping stores `v` at once: in the slot's fast
+    /// range (see [`Slot::lo`]; for Real, finite too).
     fn in_range(slot: &Slot, v: Self::Value) -> bool;
     fn set<M: Model>(m: &mut M, vr: u32, v: Self::Value);
     fn get<M: Model>(m: &mut M, vr: u32) -> Self::Value;
@@ -129,8 +129,8 @@ impl Scalar for CBool {
         Ok(())
     }
     #[inline(always)]
-    fn in_range(_: &Slot, _: bool) -> bool {
-        true
+    fn in_range(slot: &Slot, _: bool) -> bool {
+        slot.lo <= slot.hi
     }
     #[inline(always)]
     fn set<M: Model>(m: &mut M, vr: u32, v: bool) {
@@ -163,8 +163,8 @@ impl Scalar for CBool3 {
         Ok(())
     }
     #[inline(always)]
-    fn in_range(_: &Slot, _: bool) -> bool {
-        true
+    fn in_range(slot: &Slot, _: bool) -> bool {
+        slot.lo <= slot.hi
     }
     #[inline(always)]
     fn set<M: Model>(m: &mut M, vr: u32, v: bool) {
@@ -218,16 +218,16 @@ pub(crate) unsafe fn get_values<M: Model, S: Scalar>(
     value: *mut S,
     n_values: Option<usize>,
 ) -> fmi2Status {
-    let body = |this: &mut Instance<M>| {
+    let body = |this: &mut Instance<M>, stepping: bool| {
         // SAFETY: forwarded contract (arrays of nvr elements when non-NULL).
-        if unsafe { get_fast(this, vr, nvr, value, n_values) } {
+        if stepping && unsafe { get_fast(this, vr, nvr, value, n_values) } {
             return Ok(fmi2Status::fmi2OK);
         }
         // SAFETY: forwarded contract.
         unsafe { get_checked(this, function, vr, nvr, value, n_values) }
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, function, READABLE, body) }
+    unsafe { call_gated::<M>(c, function, READABLE, body) }
 }
 
 /// The set functions of both versions; `n_values` is FMI 3.0's count (None in 2.0).
@@ -243,16 +243,16 @@ pub(crate) unsafe fn set_values<M: Model, S: Scalar>(
     value: *const S,
     n_values: Option<usize>,
 ) -> fmi2Status {
-    let body = |this: &mut Instance<M>| {
+    let body = |this: &mut Instance<M>, stepping: bool| {
         // SAFETY: forwarded contract (arrays of nvr elements when non-NULL).
-        if unsafe { set_fast(this, vr, nvr, value, n_values) } {
+        if stepping && unsafe { set_fast(this, vr, nvr, value, n_values) } {
             return Ok(fmi2Status::fmi2OK);
         }
         // SAFETY: forwarded contract.
         unsafe { set_checked(this, function, vr, nvr, value, n_values) }
     };
     // SAFETY: `c` is forwarded under this function's own contract.
-    unsafe { call::<M>(c, function, WRITABLE, body) }
+    unsafe { call_gated::<M>(c, function, WRITABLE, body) }
 }
 
 /// A get with every check and message (see [`get_values`]).
@@ -288,22 +288,17 @@ unsafe fn get_checked<M: Model, S: Scalar>(
     Ok(fmi2Status::fmi2OK)
 }
 
-/// Whether a get or set may take its fast path: arrays given, counts that
-/// agree, calls not being logged.
+/// Whether a get or set that came through the gate (stepping, nothing
+/// traced) may take its fast path: arrays given, counts that agree.
 #[inline(always)]
-fn fast_call<M: Model>(
-    this: &Instance<M>,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    values_null: bool,
-    n_values: Option<usize>,
-) -> bool {
-    nvr != 0 && !vr.is_null() && !values_null && n_values.is_none_or(|n| n == nvr) && !this.tracing()
+fn fast_call(vr: *const fmi2ValueReference, nvr: usize, values_null: bool, n_values: Option<usize>) -> bool {
+    nvr != 0 && !vr.is_null() && !values_null && n_values.is_none_or(|n| n == nvr)
 }
 
-/// The common case of a get, with nothing to log or refuse: every value
-/// reference a known variable of the type. False sends the call down the
-/// general path, which writes every value again or names what is wrong.
+/// The common case of a get, taken only through the gate (stepping, nothing
+/// to log), with nothing to refuse: every value reference a known variable
+/// of the type. False sends the call down the general path, which writes
+/// every value again or names what is wrong.
 ///
 /// # Safety
 /// As for [`get_real`].
@@ -315,7 +310,7 @@ unsafe fn get_fast<M: Model, S: Scalar>(
     value: *mut S,
     n_values: Option<usize>,
 ) -> bool {
-    if !fast_call(this, vr, nvr, value.is_null(), n_values) {
+    if !fast_call(vr, nvr, value.is_null(), n_values) {
         return false;
     }
     // SAFETY: non-NULL and, by the caller's contract, valid for nvr elements.
@@ -335,9 +330,10 @@ unsafe fn get_fast<M: Model, S: Scalar>(
     true
 }
 
-/// The common case of a set: every value a settable variable of the type in
-/// its range, no parameter, with no check of the model's own, nothing to
-/// log. False (nothing changed) sends the call down the general path.
+/// The common case of a set, taken only through the gate (stepping, nothing
+/// to log): every value a variable of the type settable while stepping, in
+/// its range, with no check of the model's own. False (nothing changed)
+/// sends the call down the general path.
 ///
 /// # Safety
 /// As for [`get_real`].
@@ -349,16 +345,15 @@ unsafe fn set_fast<M: Model, S: Scalar>(
     value: *const S,
     n_values: Option<usize>,
 ) -> bool {
-    if !fast_call(this, vr, nvr, value.is_null(), n_values) {
+    if !fast_call(vr, nvr, value.is_null(), n_values) {
         return false;
     }
     // SAFETY: non-NULL and, by the caller's contract, valid for nvr elements.
     let (vrs, vals) = unsafe { (std::slice::from_raw_parts(vr, nvr), std::slice::from_raw_parts(value, nvr)) };
     let table = this.index.table(S::BASE);
-    let phase = this.phase.bit();
     for (r, v) in vrs.iter().zip(vals) {
         match table.get(*r as usize) {
-            Some(s) if s.fast_in & phase != 0 && S::in_range(s, v.to_value()) => {}
+            Some(s) if S::in_range(s, v.to_value()) => {}
             _ => return false,
         }
     }

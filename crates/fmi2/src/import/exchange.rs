@@ -38,9 +38,9 @@
 
 use std::ops::Range;
 use std::ptr::NonNull;
+use std::sync::atomic::AtomicU64;
 
 use super::instance::Instance;
-use super::logger::Env;
 use super::{Api, CallError};
 use crate::abi;
 use crate::abi3;
@@ -104,16 +104,19 @@ enum Call {
     Fmi3(abi3::GetFloat64),
 }
 
-/// How a transfer runs: its call on a run of the value array passed in
-/// place (the common case, one test), or on scattered slots through its buffer.
+/// How a transfer runs: its version's call on a run of the value array
+/// passed in place (the common case: one test says both), or on scattered
+/// slots through its buffer.
 #[derive(Clone, Copy)]
 enum Route {
-    Run(Call),
-    Scattered(Call),
+    Run2(abi::GetReal),
+    Run3(abi3::GetFloat64),
+    Scattered,
 }
 
 /// Scattered slots of a transfer, gathered through a buffer of its own.
 struct Scatter {
+    call: Call,
     slots: Box<[usize]>,
     buf: Box<[f64]>,
 }
@@ -123,10 +126,13 @@ struct Transfer {
     route: Route,
     component: fmi2Component,
     vrs: Box<[u32]>,
-    /// The first of the run of value slots passed in place (`scatter` is None).
-    start: usize,
+    /// The byte offset in the value array of the run of slots passed in
+    /// place (`scatter` is None).
+    offset: usize,
     scatter: Option<Box<Scatter>>,
-    env: NonNull<Env>,
+    /// The instance's count of logged messages (the logger's mark), read
+    /// before each call without going through the logger.
+    logged: NonNull<AtomicU64>,
     member: usize,
     set: bool,
 }
@@ -136,7 +142,7 @@ struct Stepper {
     member: usize,
     step: Step,
     component: fmi2Component,
-    env: NonNull<Env>,
+    logged: NonNull<AtomicU64>,
 }
 
 #[derive(Clone, Copy)]
@@ -180,7 +186,7 @@ impl<'a> Exchange<'a> {
                     Api::Fmi3(f) => Step::Fmi3(f.fmi3DoStep),
                 },
                 component: i.component(),
-                env: i.env_ptr(),
+                logged: i.logged_ptr(),
             })
             .collect();
         Exchange { instances, transfers: Vec::new(), steppers, values: vec![0.0; n_values] }
@@ -217,17 +223,21 @@ impl<'a> Exchange<'a> {
             }
         };
         let contiguous = slots.iter().enumerate().all(|(i, &s)| s == slots[0] + i);
-        let (start, scatter) = match slots.first() {
-            Some(&first) if contiguous => (first, None),
-            _ => (0, Some(Box::new(Scatter { slots: slots.into(), buf: vec![0.0; slots.len()].into() }))),
+        let (route, start, scatter) = match (slots.first(), call) {
+            (Some(&first), Call::Fmi2(f)) if contiguous => (Route::Run2(f), first, None),
+            (Some(&first), Call::Fmi3(f)) if contiguous => (Route::Run3(f), first, None),
+            _ => {
+                let scatter = Scatter { call, slots: slots.into(), buf: vec![0.0; slots.len()].into() };
+                (Route::Scattered, 0, Some(Box::new(scatter)))
+            }
         };
         self.transfers.push(Transfer {
-            route: if scatter.is_none() { Route::Run(call) } else { Route::Scattered(call) },
+            route,
             component: inst.component(),
             vrs: vrs.into(),
-            start,
+            offset: start * size_of::<f64>(),
             scatter,
-            env: inst.env_ptr(),
+            logged: inst.logged_ptr(),
             member,
             set: !get,
         });
@@ -291,7 +301,7 @@ impl<'a> Exchange<'a> {
 
     /// Runs the transfers `range` (indices as returned by the pushes) in
     /// order; stops at the first failing call (status above fmi2Warning).
-    #[inline]
+    #[inline(always)]
     pub fn run(&mut self, range: Range<usize>) -> Result<(), ExchangeError> {
         if range.start > range.end || range.end > self.transfers.len() {
             return Err(no_such_transfers(self.transfers.len()));
@@ -361,8 +371,7 @@ impl<'a> Exchange<'a> {
 
     #[inline(always)]
     fn step_one(&self, s: &Stepper, t: f64, h: f64) -> Result<(), ExchangeError> {
-        // SAFETY: `env` is the logger of a borrowed, live instance.
-        let mark = unsafe { s.env.as_ref() }.mark();
+        let mark = mark(s.logged);
         match s.step {
             Step::Fmi2(f) => {
                 // SAFETY: a live component of the borrowed instance; plain values.
@@ -423,16 +432,18 @@ fn no_such_transfers(n: usize) -> ExchangeError {
 /// One transfer: its call, and a failing status as an error.
 #[inline(always)]
 fn run_one(instances: &[&mut Instance], t: &mut Transfer, values: &mut [f64]) -> Result<(), ExchangeError> {
-    let Route::Run(call) = t.route else { return run_scattered(instances, t, values) };
-    // SAFETY: `env` is the logger of a borrowed, live instance.
-    let mark = unsafe { t.env.as_ref() }.mark();
-    let n = t.vrs.len();
-    // SAFETY: the value array holds `n` values from `start` (checked when the
-    // transfer was pushed; the array is never resized).
-    let run = unsafe { values.as_mut_ptr().add(t.start) };
-    // SAFETY: a live component of the borrowed instance; `vrs` and `run` hold
-    // `n` elements; the function pointer is of its version.
-    let status = unsafe { transfer(call, t.component, t.vrs.as_ptr(), n, run) };
+    let mark = mark(t.logged);
+    let (c, vr, n) = (t.component, t.vrs.as_ptr(), t.vrs.len());
+    // SAFETY: the value array holds `n` values from byte `offset` (checked
+    // when the transfer was pushed; the array is never resized).
+    let run = unsafe { values.as_mut_ptr().byte_add(t.offset) };
+    // SAFETY (both calls): a live component of the borrowed instance; `vr`
+    // and `run` hold `n` elements; the function pointer is of its version.
+    let status = match t.route {
+        Route::Run2(f) => unsafe { f(c, vr, n, run) },
+        Route::Run3(f) => unsafe { f(c, vr, n, run, n) },
+        Route::Scattered => return run_scattered(instances, t, values),
+    };
     if failed(status) {
         return Err(failed_transfer(instances, t.member, t.set, mark, status));
     }
@@ -444,9 +455,8 @@ fn run_one(instances: &[&mut Instance], t: &mut Transfer, values: &mut [f64]) ->
 #[cold]
 #[inline(never)]
 fn run_scattered(instances: &[&mut Instance], t: &mut Transfer, values: &mut [f64]) -> Result<(), ExchangeError> {
-    let (Route::Scattered(call), Some(sc)) = (t.route, t.scatter.as_mut()) else { return Ok(()) };
-    // SAFETY: `env` is the logger of a borrowed, live instance.
-    let mark = unsafe { t.env.as_ref() }.mark();
+    let Some(sc) = t.scatter.as_mut() else { return Ok(()) };
+    let (call, mark) = (sc.call, mark(t.logged));
     if t.set {
         for (b, s) in sc.buf.iter_mut().zip(sc.slots.iter()) {
             *b = values[*s];
@@ -463,6 +473,15 @@ fn run_scattered(instances: &[&mut Instance], t: &mut Transfer, values: &mut [f6
         }
     }
     Ok(())
+}
+
+/// The logged-message count of a borrowed, live instance, taken before a
+/// call to find what it logged (the logger's mark).
+#[inline(always)]
+fn mark(logged: NonNull<AtomicU64>) -> u64 {
+    // SAFETY: the counter of the logger of a borrowed, live instance (which
+    // outlives the exchange); only read here, atomically.
+    unsafe { logged.as_ref() }.load(std::sync::atomic::Ordering::Acquire)
 }
 
 /// One transfer's call.

@@ -205,9 +205,10 @@ impl Instance {
         })
     }
 
-    /// The logger's environment, for [`super::Exchange`], which marks it around its calls.
-    pub(crate) fn env_ptr(&self) -> NonNull<Env> {
-        self.env
+    /// The logger's count of messages (its mark), for [`super::Exchange`],
+    /// which reads it before its calls; it lives as long as the instance.
+    pub(crate) fn logged_ptr(&self) -> NonNull<std::sync::atomic::AtomicU64> {
+        NonNull::from(self.env().logged())
     }
 
     #[inline]

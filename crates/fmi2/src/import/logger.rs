@@ -118,6 +118,12 @@ impl Env {
         self.logged.load(Ordering::Acquire)
     }
 
+    /// The counter [`mark`](Self::mark) reads, for a caller that keeps a
+    /// pointer to it.
+    pub(crate) fn logged(&self) -> &AtomicU64 {
+        &self.logged
+    }
+
     /// Texts of the messages logged since `mark`, oldest first.
     pub(crate) fn texts_since(&self, mark: u64) -> Vec<String> {
         self.queue().iter().filter(|(seq, _)| *seq >= mark).map(|(_, m)| m.message.clone()).collect()
