@@ -431,6 +431,38 @@ fn a_second_free_is_refused_without_reading_the_memory_and_logged() {
 }
 
 #[test]
+fn a_step_size_taken_before_lets_no_bad_communication_point_through() {
+    // The model's check of a step size is kept for the next steps
+    // (`step_checked`); the communication point is tested every time.
+    for (t, needle) in [
+        (f64::NAN, "currentCommunicationPoint NaN is not finite"),
+        (f64::INFINITY, "currentCommunicationPoint inf is not finite"),
+        (f64::NEG_INFINITY, "currentCommunicationPoint -inf is not finite"),
+        (0.05, "is not the instance time 0.1"),
+    ] {
+        let f = Fixture::in_phase(Phase::StepComplete);
+        // SAFETY (this block): live component; plain values.
+        unsafe {
+            assert_eq!(do_step::<Tiny>(f.c, 0.0, 0.1, 1), OK);
+            assert_eq!(do_step::<Tiny>(f.c, t, 0.1, 1), ERR, "t = {t}");
+        }
+        f.last_message_contains(needle);
+        assert_eq!(f.look().time, 0.1, "a refused step changes nothing");
+    }
+    // Another step size after one taken is tested in full.
+    for h in [f64::NAN, f64::INFINITY, 0.0, -0.1] {
+        let f = Fixture::in_phase(Phase::StepComplete);
+        // SAFETY (this block): live component; plain values.
+        unsafe {
+            assert_eq!(do_step::<Tiny>(f.c, 0.0, 0.1, 1), OK);
+            assert_eq!(do_step::<Tiny>(f.c, 0.1, h, 1), ERR, "h = {h}");
+        }
+        f.last_message_contains(&format!("communicationStepSize {h} must be finite and > 0"));
+        assert_eq!(f.look().time, 0.1, "a refused step changes nothing");
+    }
+}
+
+#[test]
 fn calls_while_stepping_are_traced_when_asked_and_untraced_calls_take_the_gate_again() {
     // The fast paths run only through the gate, which is shut while calls
     // are traced: every call then takes the general path and is logged.
